@@ -5,11 +5,27 @@ Importing the package registers the paper's four problems as gymnasium environme
 ``sb3_bnaf/TargetProblem-v0``).
 """
 
+from sb3_bnaf.bnaf import BNAF
+from sb3_bnaf.common.noise import DecayingOrnsteinUhlenbeckNoise
+from sb3_bnaf.gb_bnaf import GBBNAF
+from sb3_bnaf.naf import NAF
 from sb3_bnaf.problems import PAPER_PROBLEMS, ControlAffineProblem, ControlProblemEnv, register_problem
+from sb3_bnaf.rb_bnaf import RBBNAF
 
 for _env_id, _problem in PAPER_PROBLEMS.items():
     register_problem(_env_id, _problem)
 
 __version__ = "0.1.0"
 
-__all__ = ["PAPER_PROBLEMS", "ControlAffineProblem", "ControlProblemEnv", "__version__", "register_problem"]
+__all__ = [
+    "BNAF",
+    "GBBNAF",
+    "NAF",
+    "PAPER_PROBLEMS",
+    "RBBNAF",
+    "ControlAffineProblem",
+    "ControlProblemEnv",
+    "DecayingOrnsteinUhlenbeckNoise",
+    "__version__",
+    "register_problem",
+]

@@ -1,0 +1,129 @@
+"""The authors' exploration noise: Ornstein-Uhlenbeck with a linearly decaying factor."""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import numpy as np
+from stable_baselines3.common.noise import ActionNoise
+
+
+class _DecaySchedule:
+    """Episodes finished so far, shared by the per-environment copies of one noise."""
+
+    def __init__(self) -> None:
+        self.episodes = 0
+
+
+class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
+    r"""Ornstein-Uhlenbeck noise times a factor that falls linearly per finished episode.
+
+    The noise (in SB3's scaled action units, [-1, 1]) is
+    :math:`\text{factor} \cdot \xi_t` with
+    :math:`\xi_{t+1} = \xi_t + \theta(\text{mean} - \xi_t)\,\Delta + \sigma\sqrt{\Delta}\,\mathcal{N}(0, 1)`.
+    The factor starts at ``initial_factor``, falls by ``(initial_factor - final_factor) /
+    decay_episodes`` after every finished episode and stays at ``final_factor`` after that; the
+    process restarts from ``initial_noise`` (zero) at every episode start. With the defaults this
+    is the authors' noise: θ = 0.15, σ = 0.3, Δ = 1, factor 1 → 0.01 over the training episodes.
+
+    With ``n_envs > 1`` SB3 gives each environment a copy of this noise; the copies share one
+    episode count, so the decay follows the total number of finished episodes.
+
+    Parameters
+    ----------
+    mean:
+        Mean of the process (default 0), shape (m,).
+    sigma:
+        Volatility σ (scalar or shape (m,)).
+    decay_episodes:
+        Number of finished episodes over which the factor falls to ``final_factor``.
+    theta:
+        Rate of mean reversion θ.
+    dt:
+        Time step Δ of the process.
+    initial_factor, final_factor:
+        The factor's start and floor.
+    initial_noise:
+        Restart value of the process (default zeros).
+    action_dim:
+        m, when ``mean`` is not given.
+    """
+
+    def __init__(
+        self,
+        mean: np.ndarray | None = None,
+        sigma: float | np.ndarray = 0.3,
+        decay_episodes: int = 1000,
+        theta: float = 0.15,
+        dt: float = 1.0,
+        initial_factor: float = 1.0,
+        final_factor: float = 0.01,
+        initial_noise: np.ndarray | None = None,
+        action_dim: int | None = None,
+    ) -> None:
+        if mean is None:
+            if action_dim is None:
+                raise ValueError("give the noise's mean or its action_dim")
+            mean = np.zeros(action_dim)
+        self._mu = np.asarray(mean, dtype=np.float64)
+        self._sigma = np.broadcast_to(np.asarray(sigma, dtype=np.float64), self._mu.shape).copy()
+        if np.any(self._sigma < 0):
+            raise ValueError(f"sigma must be >= 0, got {sigma}")
+        if not (isinstance(decay_episodes, (int, np.integer)) and decay_episodes >= 1):
+            raise ValueError(f"decay_episodes must be an integer >= 1, got {decay_episodes!r}")
+        if not (theta >= 0 and dt > 0):
+            raise ValueError(f"theta must be >= 0 and dt > 0, got theta={theta}, dt={dt}")
+        if not (0 <= final_factor <= initial_factor):
+            raise ValueError(f"need 0 <= final_factor <= initial_factor, got {final_factor} and {initial_factor}")
+        self._theta = theta
+        self._dt = dt
+        self.decay_episodes = int(decay_episodes)
+        self.initial_factor = initial_factor
+        self.final_factor = final_factor
+        self.initial_noise = initial_noise
+        self._schedule = _DecaySchedule()
+        self.noise_prev = np.zeros_like(self._mu)
+        super().__init__()
+        self._restart()
+
+    @property
+    def factor(self) -> float:
+        """The current factor: linear in the number of finished episodes, floored."""
+        slope = (self.initial_factor - self.final_factor) / self.decay_episodes
+        return max(self.final_factor, self.initial_factor - slope * self._schedule.episodes)
+
+    @property
+    def episodes(self) -> int:
+        """Finished episodes counted so far (by all copies together)."""
+        return self._schedule.episodes
+
+    def __call__(self) -> np.ndarray:
+        noise = (
+            self.noise_prev
+            + self._theta * (self._mu - self.noise_prev) * self._dt
+            + self._sigma * np.sqrt(self._dt) * np.random.normal(size=self._mu.shape)
+        )
+        self.noise_prev = noise
+        return self.factor * noise
+
+    def _restart(self) -> None:
+        self.noise_prev = np.zeros_like(self._mu) if self.initial_noise is None else np.asarray(self.initial_noise, float)
+
+    def reset(self) -> None:
+        """Called by SB3 at the end of each episode: count it and restart the process."""
+        self._schedule.episodes += 1
+        self._restart()
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> DecayingOrnsteinUhlenbeckNoise:
+        # SB3's VectorizedActionNoise deep-copies the noise once per environment; the copies keep
+        # their own process state but share the episode count (see the class docstring).
+        clone = copy.copy(self)
+        clone.noise_prev = self.noise_prev.copy()
+        return clone
+
+    def __repr__(self) -> str:
+        return (
+            f"DecayingOrnsteinUhlenbeckNoise(mu={self._mu}, sigma={self._sigma}, theta={self._theta}, "
+            f"decay_episodes={self.decay_episodes}, factor={self.factor:.3f})"
+        )

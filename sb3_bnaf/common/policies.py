@@ -1,0 +1,276 @@
+"""The policy around the quadratic Q-head: networks, target copy, action units, inspection API."""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+from typing import Any, ClassVar
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, FlattenExtractor
+from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
+from torch import nn
+
+from sb3_bnaf.common.networks import StackedMLP
+from sb3_bnaf.common.quadratic import (
+    CholeskyPrecision,
+    ControlCostPrecision,
+    ControlModel,
+    GradientCentre,
+    NetworkCentre,
+    QuadraticHead,
+    QuadraticParts,
+)
+
+DEFAULT_NET_ARCH = [256, 128]
+
+
+class QuadraticQNetwork(nn.Module):
+    """Q(s, u) = V(s) + A(s, u): the networks V (and those of the centre and of L) and the head.
+
+    The networks are separate (no shared layer, as in the authors' code) and evaluated in one
+    batched pass by a :class:`StackedMLP`; V is always network 0.
+
+    Parameters
+    ----------
+    features_extractor:
+        Maps observations to flat features (SB3's ``FlattenExtractor`` by default).
+    head:
+        The quadratic head (family, squash, action box).
+    centre_source, precision_source:
+        Where the centre and P come from (network outputs or the problem).
+    net_arch, activation_fn:
+        Hidden layers of each network.
+    """
+
+    def __init__(
+        self,
+        features_extractor: BaseFeaturesExtractor,
+        head: QuadraticHead,
+        centre_source: nn.Module,
+        precision_source: nn.Module,
+        net_arch: list[int],
+        activation_fn: type[nn.Module],
+    ) -> None:
+        super().__init__()
+        self.features_extractor = features_extractor
+        self.head = head
+        self.centre_source = centre_source
+        self.precision_source = precision_source
+        output_dims = [1]
+        self._centre_index = self._precision_index = None
+        if centre_source.num_outputs:
+            self._centre_index = len(output_dims)
+            output_dims.append(centre_source.num_outputs)
+        if precision_source.num_outputs:
+            self._precision_index = len(output_dims)
+            output_dims.append(precision_source.num_outputs)
+        self.mlp = StackedMLP(features_extractor.features_dim, net_arch, output_dims, activation_fn)
+
+    def value(self, obs: th.Tensor) -> th.Tensor:
+        """V(s), shape (B,): only network 0 is evaluated (the Bellman target needs nothing else)."""
+        return self.mlp(self.features_extractor(obs), num_nets=1)[0, :, 0]
+
+    def forward(self, obs: th.Tensor) -> QuadraticParts:
+        """All parts of Q at a batch of observations."""
+        if self.centre_source.needs_value_gradient:
+            # The centre differentiates V with respect to the observation.
+            obs = obs.detach().requires_grad_(True)
+        out = self.mlp(self.features_extractor(obs))
+        value = out[0, :, 0]
+        raw_centre = None if self._centre_index is None else out[self._centre_index, :, : self.centre_source.num_outputs]
+        raw_precision = (
+            None if self._precision_index is None else out[self._precision_index, :, : self.precision_source.num_outputs]
+        )
+        centre, greedy = self.head.centre_and_greedy(self.centre_source(raw_centre, obs, value))
+        precision = self.precision_source(raw_precision, obs)
+        return QuadraticParts(value=value, centre=centre, greedy=greedy, precision=precision)
+
+
+class QuadraticPolicy(BasePolicy):
+    """Policy of the NAF family: a quadratic Q-network, its target copy, and the greedy action.
+
+    Subclasses choose the parts of the head with three class attributes: ``bounded`` (the
+    paper's family instead of NAF's), ``precision_from`` (``"network"`` or ``"control_cost"``)
+    and ``centre_from`` (``"network"`` or ``"gradient"``).
+
+    Parameters
+    ----------
+    observation_space, action_space:
+        The spaces; the action space must be a ``Box``.
+    lr_schedule:
+        Learning rate schedule (for the optimizer).
+    net_arch:
+        Hidden layers of each of the networks V, centre and L (default ``[256, 128]``).
+    activation_fn:
+        Activation (default ReLU).
+    squash:
+        ``"tanh"`` (default) or ``"clip"``: how the greedy action is put into U.
+    create_graph:
+        GB-BNAF: differentiate the loss through :math:`\\nabla_x V` (default False).
+    problem:
+        A :class:`~sb3_bnaf.problems.ControlAffineProblem`; the algorithms fill it in from the
+        environment. RB-BNAF and GB-BNAF read r and g from it.
+    control_cost, control_matrix, dt:
+        r, g and Δt_k for an environment without a problem (callables of (t, x) or constants).
+    time_in_observation:
+        Whether the observation is ``[t, x]`` (True for this package's problems).
+    features_extractor_class, features_extractor_kwargs, normalize_images:
+        As in SB3 (the gradient-based centre requires a flattening extractor).
+    optimizer_class, optimizer_kwargs:
+        The optimizer (Adam by default).
+    """
+
+    bounded: ClassVar[bool] = False
+    precision_from: ClassVar[str] = "network"
+    centre_from: ClassVar[str] = "network"
+
+    q_net: QuadraticQNetwork
+    q_net_target: QuadraticQNetwork
+
+    def __init__(
+        self,
+        observation_space: spaces.Space,
+        action_space: spaces.Box,
+        lr_schedule: Schedule,
+        net_arch: list[int] | None = None,
+        activation_fn: type[nn.Module] = nn.ReLU,
+        squash: str = "tanh",
+        create_graph: bool = False,
+        problem: Any = None,
+        control_cost: Any = None,
+        control_matrix: Any = None,
+        dt: float | None = None,
+        time_in_observation: bool = True,
+        features_extractor_class: type[BaseFeaturesExtractor] = FlattenExtractor,
+        features_extractor_kwargs: dict[str, Any] | None = None,
+        normalize_images: bool = True,
+        optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
+        optimizer_kwargs: dict[str, Any] | None = None,
+    ) -> None:
+        if not isinstance(action_space, spaces.Box):
+            raise ValueError(f"{type(self).__name__} needs a Box action space, got {action_space}")
+        super().__init__(
+            observation_space,
+            action_space,
+            features_extractor_class,
+            features_extractor_kwargs,
+            optimizer_class=optimizer_class,
+            optimizer_kwargs=optimizer_kwargs,
+            normalize_images=normalize_images,
+            squash_output=False,
+        )
+        if net_arch is None:
+            net_arch = list(DEFAULT_NET_ARCH)
+        if any(int(width) < 1 for width in net_arch):
+            raise ValueError(f"net_arch must list positive layer widths, got {net_arch}")
+        self.net_arch = [int(width) for width in net_arch]
+        self.activation_fn = activation_fn
+        self.squash = squash
+        self.create_graph = create_graph
+        self.problem = problem
+        self.control_cost = control_cost
+        self.control_matrix = control_matrix
+        self.dt = dt
+        self.time_in_observation = time_in_observation
+        # Validates squash before any network is built.
+        QuadraticHead(action_space.low, action_space.high, self.bounded, squash)
+        self._build(lr_schedule)
+
+    # --------------------------------------------------------------- build
+    def _control_model(self) -> ControlModel:
+        """r, g and Δt_k from the problem, or from the explicit arguments (which take precedence)."""
+        control_cost, control_matrix = self.control_cost, self.control_matrix
+        if self.problem is not None:
+            control_cost = self.problem.r if control_cost is None else control_cost
+            control_matrix = self.problem.g if control_matrix is None else control_matrix
+        missing = []
+        if control_cost is None:
+            missing.append("control_cost (r)")
+        if self.centre_from == "gradient" and control_matrix is None:
+            missing.append("control_matrix (g)")
+        if self.dt is None:
+            missing.append("dt (the step Δt_k)")
+        if missing:
+            raise ValueError(
+                f"{type(self).__name__} needs the problem's {', '.join(missing)}: use an environment that exposes "
+                "`problem` and `dt_k` (e.g. the sb3_bnaf/... environments) or pass them in policy_kwargs"
+            )
+        return ControlModel(self.dt, control_cost, control_matrix, self.time_in_observation)
+
+    def make_q_net(self) -> QuadraticQNetwork:
+        action_dim = int(np.prod(self.action_space.shape))
+        head = QuadraticHead(self.action_space.low, self.action_space.high, self.bounded, self.squash)
+        needs_model = self.precision_from == "control_cost" or self.centre_from == "gradient"
+        model = self._control_model() if needs_model else None
+        precision = CholeskyPrecision(action_dim) if self.precision_from == "network" else ControlCostPrecision(model)
+        centre = NetworkCentre(action_dim) if self.centre_from == "network" else GradientCentre(model, self.create_graph)
+        return QuadraticQNetwork(
+            self.make_features_extractor(), head, centre, precision, self.net_arch, self.activation_fn
+        ).to(self.device)
+
+    def _build(self, lr_schedule: Schedule) -> None:
+        self.q_net = self.make_q_net()
+        self.q_net_target = copy.deepcopy(self.q_net)
+        self.q_net_target.requires_grad_(False)
+        self.q_net_target.train(False)
+        self.optimizer = self.optimizer_class(self.q_net.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data = super()._get_constructor_parameters()
+        data.update(
+            net_arch=self.net_arch,
+            activation_fn=self.activation_fn,
+            squash=self.squash,
+            create_graph=self.create_graph,
+            problem=self.problem,
+            control_cost=self.control_cost,
+            control_matrix=self.control_matrix,
+            dt=self.dt,
+            time_in_observation=self.time_in_observation,
+            features_extractor_class=self.features_extractor_class,
+            features_extractor_kwargs=self.features_extractor_kwargs,
+            normalize_images=self.normalize_images,
+            optimizer_class=self.optimizer_class,
+            optimizer_kwargs=self.optimizer_kwargs,
+            lr_schedule=self._dummy_schedule,
+        )
+        return data
+
+    # ----------------------------------------------------------- inference
+    @property
+    def head(self) -> QuadraticHead:
+        return self.q_net.head
+
+    def parts(self, obs: th.Tensor) -> QuadraticParts:
+        """V, centre, greedy action and P at a batch of observations (real action units)."""
+        # SB3's predict() runs under no_grad; the gradient-based centre needs autograd all the same.
+        with th.enable_grad() if self.q_net.centre_source.needs_value_gradient else contextlib.nullcontext():
+            return self.q_net(obs)
+
+    def values(self, obs: th.Tensor) -> th.Tensor:
+        """V(s) = max_u Q(s, u) (exactly so with clip and m = 1 or diagonal P), shape (B,)."""
+        return self.q_net.value(obs)
+
+    def q_values(self, obs: th.Tensor, actions: th.Tensor) -> th.Tensor:
+        """Q(s, u) for actions u in the environment's units, shape (B,)."""
+        return self.head.q_values(actions, self.parts(obs))
+
+    def greedy_actions(self, obs: th.Tensor) -> th.Tensor:
+        """The greedy action mu(s) in U, in the environment's units, shape (B, m)."""
+        return self.parts(obs).greedy
+
+    def forward(self, obs: PyTorchObs, deterministic: bool = True) -> th.Tensor:
+        return self._predict(obs, deterministic=deterministic)
+
+    def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
+        # Always greedy: exploration noise is added by the algorithm, as for DDPG / TD3.
+        return self.greedy_actions(observation).detach()
+
+    def set_training_mode(self, mode: bool) -> None:
+        self.q_net.train(mode)
+        self.training = mode
+

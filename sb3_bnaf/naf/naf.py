@@ -1,0 +1,230 @@
+"""NAF: continuous deep Q-learning with normalized advantage functions (Gu et al., 2016)."""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.buffers import ReplayBuffer
+from stable_baselines3.common.noise import ActionNoise
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
+from stable_baselines3.common.vec_env import VecEnv
+from torch.nn import functional as F
+
+from sb3_bnaf.common.policies import QuadraticPolicy, QuadraticQNetwork
+from sb3_bnaf.naf.policies import MlpPolicy, NAFPolicy
+
+SelfNAF = TypeVar("SelfNAF", bound="NAF")
+LOSSES = ("mse", "huber")
+
+
+class NAF(OffPolicyAlgorithm):
+    """Normalized Advantage Functions (NAF), and the base of the BNAF family.
+
+    Q-learning with Q(s, u) = V(s) - (u - mu(s))^T P(s) (u - mu(s)), so that max_u Q = V and
+    argmax_u Q = mu in closed form. The Bellman target is y = r + gamma (1 - done) V_target(s'),
+    with V_target a Polyak average of V. Defaults are the settings of the BNAF authors' runs.
+
+    Paper: Gu, Lillicrap, Sutskever, Levine, "Continuous Deep Q-Learning with Model-based
+    Acceleration", ICML 2016. https://arxiv.org/abs/1603.00748
+
+    :param policy: The policy model to use (``"MlpPolicy"`` or a :class:`QuadraticPolicy` subclass)
+    :param env: The environment to learn from (if registered in Gym, can be str)
+    :param learning_rate: learning rate for the Adam optimizer (or a schedule of the remaining progress)
+    :param buffer_size: size of the replay buffer
+    :param learning_starts: how many steps to collect (with random actions) before learning starts;
+        ``None`` means one batch (the authors' setting)
+    :param batch_size: minibatch size for each gradient update (>= 1)
+    :param tau: the Polyak coefficient of the target network, in (0, 1]
+    :param gamma: the discount factor, in [0, 1] (1 for the paper's finite-horizon problems)
+    :param train_freq: update the model every ``train_freq`` steps (or ``(n, "episode")``)
+    :param gradient_steps: gradient steps after each rollout (-1: as many as environment steps)
+    :param action_noise: exploration noise, e.g. :class:`~sb3_bnaf.common.noise.DecayingOrnsteinUhlenbeckNoise`
+    :param replay_buffer_class: replay buffer class (default :class:`ReplayBuffer`)
+    :param replay_buffer_kwargs: keyword arguments for the replay buffer
+    :param optimize_memory_usage: the memory-efficient replay buffer variant
+    :param n_steps: n-step returns (1 by default)
+    :param loss: ``"mse"`` (default) or ``"huber"``
+    :param max_grad_norm: clip the gradient norm to this value (None: no clipping)
+    :param stats_window_size: window for the rollout statistics
+    :param tensorboard_log: the log location for tensorboard (if None, no logging)
+    :param policy_kwargs: additional arguments for the policy (``net_arch``, ``squash``, ...)
+    :param verbose: 0 no output, 1 info, 2 debug
+    :param seed: seed for the pseudo random generators
+    :param device: ``"auto"``, ``"cpu"`` or ``"cuda"``
+    :param _init_setup_model: whether to build the networks at the creation of the instance
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": MlpPolicy}
+    policy: QuadraticPolicy
+    q_net: QuadraticQNetwork
+    q_net_target: QuadraticQNetwork
+
+    def __init__(
+        self,
+        policy: str | type[NAFPolicy],
+        env: GymEnv | str,
+        learning_rate: float | Schedule = 1e-3,
+        buffer_size: int = 1_000_000,
+        learning_starts: int | None = None,
+        batch_size: int = 128,
+        tau: float = 0.01,
+        gamma: float = 1.0,
+        train_freq: int | tuple[int, str] = 1,
+        gradient_steps: int = 1,
+        action_noise: ActionNoise | None = None,
+        replay_buffer_class: type[ReplayBuffer] | None = None,
+        replay_buffer_kwargs: dict[str, Any] | None = None,
+        optimize_memory_usage: bool = False,
+        n_steps: int = 1,
+        loss: str = "mse",
+        max_grad_norm: float | None = None,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        policy_kwargs: dict[str, Any] | None = None,
+        verbose: int = 0,
+        seed: int | None = None,
+        device: th.device | str = "auto",
+        _init_setup_model: bool = True,
+    ) -> None:
+        if not (isinstance(batch_size, (int, np.integer)) and batch_size >= 1):
+            raise ValueError(f"batch_size must be an integer >= 1, got {batch_size!r}")
+        if not (isinstance(tau, (int, float)) and 0 < tau <= 1):
+            raise ValueError(f"tau must be in (0, 1], got {tau!r}")
+        if not (isinstance(gamma, (int, float)) and 0 <= gamma <= 1):
+            raise ValueError(f"gamma must be in [0, 1], got {gamma!r}")
+        if loss not in LOSSES:
+            raise ValueError(f"loss must be one of {LOSSES}, got {loss!r}")
+        if max_grad_norm is not None and not max_grad_norm > 0:
+            raise ValueError(f"max_grad_norm must be > 0 or None, got {max_grad_norm!r}")
+        if learning_starts is None:
+            learning_starts = int(batch_size)
+        super().__init__(
+            policy,
+            env,
+            learning_rate,
+            buffer_size,
+            learning_starts,
+            batch_size,
+            tau,
+            gamma,
+            train_freq,
+            gradient_steps,
+            action_noise=action_noise,
+            replay_buffer_class=replay_buffer_class,
+            replay_buffer_kwargs=replay_buffer_kwargs,
+            optimize_memory_usage=optimize_memory_usage,
+            n_steps=n_steps,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            verbose=verbose,
+            device=device,
+            seed=seed,
+            sde_support=False,
+            supported_action_spaces=(spaces.Box,),
+            support_multi_env=True,
+        )
+        self.loss = loss
+        self.max_grad_norm = max_grad_norm
+        if _init_setup_model:
+            self._setup_model()
+
+    @staticmethod
+    def _wrap_env(env: GymEnv, verbose: int = 0, monitor_wrapper: bool = True) -> VecEnv:
+        # Checked here so that a wrong action space is a ValueError, not SB3's bare assertion.
+        if not isinstance(env.action_space, spaces.Box):
+            raise ValueError(f"the NAF family needs a continuous (Box) action space, got {env.action_space}")
+        return OffPolicyAlgorithm._wrap_env(env, verbose, monitor_wrapper)
+
+    def _setup_model(self) -> None:
+        self._fill_in_problem()
+        super()._setup_model()
+        self.q_net = self.policy.q_net
+        self.q_net_target = self.policy.q_net_target
+        self._params = list(self.q_net.parameters())
+        self._target_params = list(self.q_net_target.parameters())
+
+    def _fill_in_problem(self) -> None:
+        """Give the policy the environment's problem and Δt_k (RB-BNAF and GB-BNAF read r and g from it)."""
+        if self.env is None:
+            return  # loading: the saved policy_kwargs already hold them
+        if "problem" not in self.policy_kwargs and self.env.has_attr("problem"):
+            self.policy_kwargs["problem"] = self.env.get_attr("problem", [0])[0]
+        if "dt" not in self.policy_kwargs and self.env.has_attr("dt_k"):
+            self.policy_kwargs["dt"] = self.env.get_attr("dt_k", [0])[0]
+
+    def train(self, gradient_steps: int, batch_size: int = 128) -> None:
+        # No batch norm or dropout in these networks, so SB3's train/eval mode switch is not needed.
+        self._update_learning_rate(self.policy.optimizer)
+        head = self.q_net.head
+        losses = []
+        for _ in range(gradient_steps):
+            replay_data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
+            discounts = replay_data.discounts if replay_data.discounts is not None else self.gamma
+            with th.no_grad():
+                next_values = self.q_net_target.value(replay_data.next_observations).unsqueeze(-1)
+                targets = (replay_data.rewards + (1 - replay_data.dones) * discounts * next_values).squeeze(-1)
+            # The buffer holds SB3's scaled actions; the head works in the environment's units.
+            actions = head.unscale_actions(replay_data.actions)
+            parts = self.q_net(replay_data.observations)
+            q_values = head.q_values(actions, parts)
+            loss = F.mse_loss(q_values, targets) if self.loss == "mse" else F.smooth_l1_loss(q_values, targets)
+
+            self.policy.optimizer.zero_grad(set_to_none=True)
+            loss.backward()
+            if self.max_grad_norm is not None:
+                th.nn.utils.clip_grad_norm_(self._params, self.max_grad_norm)
+            self.policy.optimizer.step()
+            with th.no_grad():
+                # Polyak averaging, theta' <- (1 - tau) theta' + tau theta, in one fused call.
+                th._foreach_lerp_(self._target_params, self._params, self.tau)
+            losses.append(loss.detach())
+        self._n_updates += gradient_steps
+
+        loss_value = th.stack(losses).mean().item()
+        if not np.isfinite(loss_value):
+            raise FloatingPointError(
+                f"{type(self).__name__}: the loss became {loss_value} after {self._n_updates} updates; "
+                f"lower the learning_rate (now {self.lr_schedule(self._current_progress_remaining):g}) or set max_grad_norm"
+            )
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        self.logger.record("train/loss", loss_value)
+        self._record_head_statistics(parts)
+
+    def _record_head_statistics(self, parts: Any) -> None:
+        """Mean V, mean |mu~ - mu| and the range of P's eigenvalues over the last batch."""
+        with th.no_grad():
+            eigenvalues = th.linalg.eigvalsh(parts.precision) if parts.precision.shape[-1] > 1 else parts.precision[..., 0]
+            self.logger.record("train/value_mean", parts.value.mean().item())
+            self.logger.record("train/centre_gap", (parts.centre - parts.greedy).norm(dim=-1).mean().item())
+            self.logger.record("train/precision_eig_min", eigenvalues.min().item())
+            self.logger.record("train/precision_eig_max", eigenvalues.max().item())
+
+    def learn(
+        self: SelfNAF,
+        total_timesteps: int,
+        callback: MaybeCallback = None,
+        log_interval: int = 4,
+        tb_log_name: str = "NAF",
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> SelfNAF:
+        return super().learn(
+            total_timesteps=total_timesteps,
+            callback=callback,
+            log_interval=log_interval,
+            tb_log_name=tb_log_name,
+            reset_num_timesteps=reset_num_timesteps,
+            progress_bar=progress_bar,
+        )
+
+    def _excluded_save_params(self) -> list[str]:
+        return [*super()._excluded_save_params(), "q_net", "q_net_target", "_params", "_target_params"]
+
+    def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
+        return ["policy", "policy.optimizer"], []
