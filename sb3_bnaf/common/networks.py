@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import torch as th
@@ -42,7 +43,7 @@ class StackedMLP(nn.Module):
         num_nets = len(self.output_dims)
         self.weights = nn.ParameterList()
         self.biases = nn.ParameterList()
-        for fan_in, fan_out in zip(widths[:-1], widths[1:]):
+        for fan_in, fan_out in itertools.pairwise(widths):
             # The same distribution as torch.nn.Linear's default initialisation, per network.
             bound = 1.0 / math.sqrt(fan_in)
             self.weights.append(nn.Parameter(th.empty(num_nets, fan_in, fan_out).uniform_(-bound, bound)))
@@ -52,14 +53,14 @@ class StackedMLP(nn.Module):
     def num_nets(self) -> int:
         return len(self.output_dims)
 
-    def forward(self, x: th.Tensor, num_nets: int | None = None) -> th.Tensor:
-        """Outputs of the first ``num_nets`` networks (all by default), shape ``(K, batch, max_out)``."""
-        k = self.num_nets if num_nets is None else num_nets
+    def forward(self, x: th.Tensor, nets: slice | None = None) -> th.Tensor:
+        """Outputs of the networks ``nets`` (all by default), shape ``(K, batch, max_out)``."""
+        nets = slice(None) if nets is None else nets
         weights, biases = self.weights, self.biases
         # The first layer broadcasts the one input against all K weight matrices.
-        h = th.matmul(x.unsqueeze(0), weights[0][:k]) + biases[0][:k]
+        h = th.matmul(x.unsqueeze(0), weights[0][nets]) + biases[0][nets]
         for w, b in zip(weights[1:], biases[1:]):
-            h = th.baddbmm(b[:k], self.activation(h), w[:k])
+            h = th.baddbmm(b[nets], self.activation(h), w[nets])
         return h
 
     def unstack(self) -> list[nn.Sequential]:

@@ -105,14 +105,21 @@ class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
             + self._sigma * np.sqrt(self._dt) * np.random.normal(size=self._mu.shape)
         )
         self.noise_prev = noise
+        self._steps_since_restart += 1
         return self.factor * noise
 
     def _restart(self) -> None:
+        self._steps_since_restart = 0
         self.noise_prev = np.zeros_like(self._mu) if self.initial_noise is None else np.asarray(self.initial_noise, float)
 
     def reset(self) -> None:
-        """Called by SB3 at the end of each episode: count it and restart the process."""
-        self._schedule.episodes += 1
+        """Called by SB3 at the end of each episode: count it and restart the process.
+
+        SB3 also resets the noise when ``learn()`` starts; a reset with no noise drawn since the
+        last one is not an episode and is not counted.
+        """
+        if self._steps_since_restart > 0:
+            self._schedule.episodes += 1
         self._restart()
 
     def __deepcopy__(self, memo: dict[int, Any]) -> DecayingOrnsteinUhlenbeckNoise:

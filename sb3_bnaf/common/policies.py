@@ -72,7 +72,15 @@ class QuadraticQNetwork(nn.Module):
 
     def value(self, obs: th.Tensor) -> th.Tensor:
         """V(s), shape (B,): only network 0 is evaluated (the Bellman target needs nothing else)."""
-        return self.mlp(self.features_extractor(obs), num_nets=1)[0, :, 0]
+        return self.mlp(self.features_extractor(obs), nets=slice(0, 1))[0, :, 0]
+
+    def greedy(self, obs: th.Tensor) -> th.Tensor:
+        """mu(s), shape (B, m); a centre network alone gives it (V and L are not evaluated)."""
+        if self._centre_index is None:
+            return self(obs).greedy
+        i = self._centre_index
+        raw_centre = self.mlp(self.features_extractor(obs), nets=slice(i, i + 1))[0, :, : self.centre_source.num_outputs]
+        return self.head.centre_and_greedy(raw_centre)[1]
 
     def forward(self, obs: th.Tensor) -> QuadraticParts:
         """All parts of Q at a batch of observations."""
@@ -245,10 +253,13 @@ class QuadraticPolicy(BasePolicy):
     def head(self) -> QuadraticHead:
         return self.q_net.head
 
+    def _autograd_for_centre(self) -> contextlib.AbstractContextManager:
+        # SB3's predict() runs under no_grad; the gradient-based centre needs autograd all the same.
+        return th.enable_grad() if self.q_net.centre_source.needs_value_gradient else contextlib.nullcontext()
+
     def parts(self, obs: th.Tensor) -> QuadraticParts:
         """V, centre, greedy action and P at a batch of observations (real action units)."""
-        # SB3's predict() runs under no_grad; the gradient-based centre needs autograd all the same.
-        with th.enable_grad() if self.q_net.centre_source.needs_value_gradient else contextlib.nullcontext():
+        with self._autograd_for_centre():
             return self.q_net(obs)
 
     def values(self, obs: th.Tensor) -> th.Tensor:
@@ -261,7 +272,8 @@ class QuadraticPolicy(BasePolicy):
 
     def greedy_actions(self, obs: th.Tensor) -> th.Tensor:
         """The greedy action mu(s) in U, in the environment's units, shape (B, m)."""
-        return self.parts(obs).greedy
+        with self._autograd_for_centre():
+            return self.q_net.greedy(obs)
 
     def forward(self, obs: PyTorchObs, deterministic: bool = True) -> th.Tensor:
         return self._predict(obs, deterministic=deterministic)
@@ -273,4 +285,3 @@ class QuadraticPolicy(BasePolicy):
     def set_training_mode(self, mode: bool) -> None:
         self.q_net.train(mode)
         self.training = mode
-

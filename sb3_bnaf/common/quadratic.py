@@ -200,7 +200,7 @@ class ControlModel(nn.Module):
     def r(self, obs: th.Tensor) -> th.Tensor:
         """r(t, x) for a batch: (B, m, m), or (m, m) when constant."""
         if self._r_fn is None:
-            return self.r_constant
+            return self.r_constant.to(obs)  # a no-op unless obs is of another dtype or device
         t, x = self.split(obs)
         return th.as_tensor(self._r_fn(t, x)).to(obs)
 
@@ -209,7 +209,7 @@ class ControlModel(nn.Module):
         if self._g_fn is None:
             if self._g_const is None:
                 raise ValueError("control_matrix (g) is needed for the gradient-based centre and was not given")
-            return self.g_constant
+            return self.g_constant.to(obs)
         t, x = self.split(obs)
         return th.as_tensor(self._g_fn(t, x)).to(obs)
 
@@ -292,5 +292,8 @@ class GradientCentre(nn.Module):
         r = self.model.r(obs)
         gt_grad = (g.transpose(-1, -2) @ grad_x.unsqueeze(-1)).squeeze(-1)  # (B, m)
         if r.shape[-1] == 1:
-            return 0.5 * gt_grad / r[..., 0]
-        return 0.5 * th.linalg.solve(r, gt_grad.unsqueeze(-1)).squeeze(-1)
+            centre = 0.5 * gt_grad / r[..., 0]
+        else:
+            centre = 0.5 * th.linalg.solve(r, gt_grad.unsqueeze(-1)).squeeze(-1)
+        # Without create_graph the centre is a constant of the loss (g and r may still depend on x).
+        return centre if self.create_graph else centre.detach()

@@ -153,6 +153,7 @@ class NAF(OffPolicyAlgorithm):
         """Give the policy the environment's problem and Δt_k (RB-BNAF and GB-BNAF read r and g from it)."""
         if self.env is None:
             return  # loading: the saved policy_kwargs already hold them
+        self.policy_kwargs = dict(self.policy_kwargs)  # SB3 keeps the caller's dict: do not fill theirs in
         if "problem" not in self.policy_kwargs and self.env.has_attr("problem"):
             self.policy_kwargs["problem"] = self.env.get_attr("problem", [0])[0]
         if "dt" not in self.policy_kwargs and self.env.has_attr("dt_k"):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 from typing import Any
 
 import gymnasium as gym
@@ -51,15 +52,19 @@ class ControlProblemEnv(gym.Env):
     ) -> None:
         if not isinstance(problem, ControlAffineProblem):
             raise TypeError(f"problem must be a ControlAffineProblem, got {type(problem).__name__}")
-        if not (isinstance(dt, (int, float)) and math.isfinite(dt) and 0 < dt <= problem.horizon):
+        is_number = isinstance(dt, numbers.Real) and not isinstance(dt, bool)
+        if not (is_number and math.isfinite(dt) and 0 < dt <= problem.horizon):
             raise ValueError(f"dt must be a number in (0, T] = (0, {problem.horizon:g}], got {dt!r}")
-        if integrator not in INTEGRATORS:
+        if not isinstance(integrator, str) or integrator not in INTEGRATORS:
             raise ValueError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
-        if not (isinstance(substeps, (int, np.integer)) and substeps >= 1):
+        if isinstance(substeps, bool) or not (isinstance(substeps, (int, np.integer)) and substeps >= 1):
             raise ValueError(f"substeps must be an integer >= 1, got {substeps!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
-        x0 = problem.initial_state if initial_state is None else np.asarray(initial_state, dtype=np.float64).reshape(-1)
+        try:
+            x0 = problem.initial_state if initial_state is None else np.asarray(initial_state, dtype=np.float64).reshape(-1)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"initial_state must be a vector of {problem.n} numbers, got {initial_state!r}") from exc
         if x0.shape != (problem.n,) or not np.all(np.isfinite(x0)):
             raise ValueError(
                 f"initial_state must be a finite vector of length n = {problem.n} for {problem.name}, got {initial_state!r}"
@@ -67,7 +72,7 @@ class ControlProblemEnv(gym.Env):
         self.problem = problem
         self.integrator = integrator
         self.substeps = int(substeps)
-        self.num_steps = max(1, round(problem.horizon / dt))
+        self.num_steps = max(1, round(problem.horizon / float(dt)))
         self.dt_k = problem.horizon / self.num_steps
         self.initial_state = x0
         self.render_mode = render_mode
@@ -75,6 +80,8 @@ class ControlProblemEnv(gym.Env):
         self.action_space = spaces.Box(problem.low.astype(np.float32), problem.high.astype(np.float32), dtype=np.float32)
         self._low = tuple(float(v) for v in problem.low)
         self._high = tuple(float(v) for v in problem.high)
+        self._bounds = tuple(zip(self._low, self._high))
+        self._action_shape = (problem.m,)
         self._step_index = 0
         self._state: tuple[float, ...] = tuple(float(v) for v in x0)
         self._needs_reset = True
@@ -95,6 +102,19 @@ class ControlProblemEnv(gym.Env):
 
     # ------------------------------------------------------------------- API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
+        """Start an episode at t = 0 from the initial state.
+
+        Parameters
+        ----------
+        seed:
+            Seeds ``self.np_random`` (the MDP itself is deterministic).
+        options:
+            Unused.
+
+        Returns
+        -------
+        The observation ``[0, z_1, ..., z_n]`` (float32) and an empty info dict.
+        """
         super().reset(seed=seed)
         self._step_index = 0
         self._state = tuple(float(v) for v in self.initial_state)
@@ -102,33 +122,69 @@ class ControlProblemEnv(gym.Env):
         return self._observation(), {}
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Apply the control ``action`` for one step of length ``dt_k``.
+
+        Parameters
+        ----------
+        action:
+            The control u_i, shape ``(m,)`` (a number is accepted when m = 1). Values outside U
+            are clipped to U; NaN, infinity or a wrong shape raise ValueError.
+
+        Returns
+        -------
+        The observation ``[t_{i+1}, x_{i+1}]`` (float32); the reward
+        ``-(q + u^T r u) dt_k`` (plus ``sigma(x_k)`` on the last step); ``terminated`` (True on
+        step k); ``truncated`` (always False); info with ``"running_cost"`` (the cost times
+        ``dt_k``) and, on the last step, ``"terminal_reward"``.
+
+        Raises
+        ------
+        RuntimeError
+            Stepping before :meth:`reset` or after the episode terminated.
+        FloatingPointError
+            The state became infinite or NaN (the episode is then over).
+        """
         if self._needs_reset:
             raise RuntimeError("the episode is over (or was never started): call reset() before step()")
-        u = np.asarray(action, dtype=np.float64)
-        if u.shape not in ((self.problem.m,), ()) or (u.shape == () and self.problem.m != 1):
-            raise ValueError(f"action must have shape ({self.problem.m},) for {self.problem.name}, got {u.shape}")
-        u = u.reshape(-1).tolist()
-        if not all(math.isfinite(v) for v in u):
-            raise ValueError(f"action must be finite, got {u}")
+        if type(action) is np.ndarray and action.shape == self._action_shape and action.dtype.kind == "f":
+            # Fast path for what SB3 passes: a float array of the right shape (no copy, no cast).
+            u_list = action.tolist()
+        else:
+            try:
+                u_array = np.asarray(action, dtype=np.float64)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"action must be an array of {self.problem.m} numbers, got {action!r}") from exc
+            if u_array.shape != self._action_shape and not (u_array.shape == () and self.problem.m == 1):
+                raise ValueError(f"action must have shape {self._action_shape} for {self.problem.name}, got {u_array.shape}")
+            u_list = u_array.reshape(-1).tolist()
+        for v in u_list:
+            if not math.isfinite(v):
+                raise ValueError(f"action must be finite, got {u_list}")
         # Actions outside U are clipped to U, as for any Box action space.
-        u = tuple(min(max(v, lo), hi) for v, lo, hi in zip(u, self._low, self._high))
-        t = self.time
-        running_cost = self.problem.running_cost_scalar(t, self._state, u)
-        self._state = self.problem.integrate_scalar(t, self._state, u, self.dt_k, self.integrator, self.substeps)
+        u = tuple([min(max(v, lo), hi) for v, (lo, hi) in zip(u_list, self._bounds)])
+        problem, dt_k = self.problem, self.dt_k
+        t = self._step_index * dt_k
+        running_cost = problem.running_cost_scalar(t, self._state, u)
+        state = problem.integrate_scalar(t, self._state, u, dt_k, self.integrator, self.substeps)
+        self._state = state
         self._step_index += 1
-        reward = -running_cost * self.dt_k
-        info: dict[str, Any] = {"running_cost": running_cost * self.dt_k}
+        reward = -running_cost * dt_k
+        info: dict[str, Any] = {"running_cost": running_cost * dt_k}
         terminated = self._step_index >= self.num_steps
         if terminated:
-            terminal_reward = float(self.problem.sigma(self._state))
+            terminal_reward = float(problem.sigma(state))
             reward += terminal_reward
             info["terminal_reward"] = terminal_reward
             self._needs_reset = True
-        if not all(math.isfinite(v) for v in self._state):
-            raise FloatingPointError(f"{self.problem.name}: the state diverged to {self._state} at t = {self.time:g}")
+        for v in state:
+            if not math.isfinite(v):
+                # A diverged state cannot be continued: the episode is over.
+                self._needs_reset = True
+                raise FloatingPointError(f"{problem.name}: the state diverged to {state} at t = {self.time:g}")
         return self._observation(), float(reward), terminated, False, info
 
     def render(self) -> np.ndarray | None:
+        """The current state as an RGB image (H x W x 3 uint8) with ``render_mode="rgb_array"``, else None."""
         if self.render_mode != "rgb_array":
             return None
         from sb3_bnaf.problems.render import render_state

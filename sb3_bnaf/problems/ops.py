@@ -22,7 +22,7 @@ import torch as th
 
 
 class MathOps:
-    """Scalar backend: components are floats, a vector is a tuple, a matrix a tuple of tuples."""
+    """Scalar backend: components are Python numbers, a vector is a tuple, a matrix a tuple of tuples."""
 
     name = "math"
     pi = math.pi
@@ -37,13 +37,16 @@ class MathOps:
     def components(x: Sequence[float]) -> tuple[float, ...]:
         return tuple(x)
 
+    # ``stack`` and ``matrix`` keep the entries as they are (floats, or ints for a literal 0): the
+    # integrator calls them 40 times per environment step and a float() per entry halves the
+    # speed. ``ControlAffineProblem`` checks once, at construction, that the entries are numbers.
     @staticmethod
     def stack(parts: Sequence[Any]) -> tuple[float, ...]:
-        return tuple(float(p) for p in parts)
+        return tuple(parts)
 
     @staticmethod
     def matrix(rows: Sequence[Sequence[Any]]) -> tuple[tuple[float, ...], ...]:
-        return tuple(tuple(float(v) for v in row) for row in rows)
+        return tuple(map(tuple, rows))
 
     @staticmethod
     def scalar(value: Any, like: Any = None) -> float:
@@ -73,7 +76,8 @@ class NumpyOps:
 
     @classmethod
     def matrix(cls, rows: Sequence[Sequence[Any]]) -> np.ndarray:
-        return np.stack([cls.stack(row) for row in rows], axis=-2)
+        # Rows of constants have no batch shape: broadcast them against the rows that do.
+        return np.stack(np.broadcast_arrays(*[cls.stack(row) for row in rows]), axis=-2)
 
     @staticmethod
     def scalar(value: Any, like: Any = None) -> np.ndarray:

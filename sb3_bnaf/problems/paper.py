@@ -81,3 +81,19 @@ PAPER_PROBLEMS: dict[str, ControlAffineProblem] = {
     "sb3_bnaf/DubinsCar-v0": DUBINS_CAR,
     "sb3_bnaf/TargetProblem-v0": TARGET_PROBLEM,
 }
+
+#: id() of each problem above -> its name in this module (how they pickle, see ControlAffineProblem).
+PAPER_PROBLEM_NAMES: dict[int, str] = {
+    id(problem): name
+    for name, problem in (
+        ("VAN_DER_POL", VAN_DER_POL),
+        ("PENDULUM", PENDULUM),
+        ("DUBINS_CAR", DUBINS_CAR),
+        ("TARGET_PROBLEM", TARGET_PROBLEM),
+    )
+}
+
+
+def paper_problem(name: str) -> ControlAffineProblem:
+    """One of the problems above by its name in this module (the unpickling of a paper problem)."""
+    return globals()[name]

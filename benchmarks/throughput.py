@@ -1,0 +1,110 @@
+"""Training throughput of NAF, BNAF, RB-BNAF, GB-BNAF against SB3's DDPG (issue: twice as fast).
+
+Every algorithm gets the same work: 256-128 ReLU networks, batch 128, one gradient step per
+environment step from the moment the buffer holds one batch, on ``sb3_bnaf/Pendulum-v0``. The runs
+alternate (A B C D E A B C D E ...) so that a change in the machine's load hits all of them alike,
+and the ratio to DDPG is taken between medians of the same run.
+
+    python benchmarks/throughput.py [--steps 3000] [--repeats 3] [--n-envs 1] [--threads N]
+
+Also reports the memory of a 1M-transition replay buffer (its arrays, and the process RSS growth).
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import platform
+import resource
+import statistics
+import time
+
+import numpy as np
+import torch as th
+from stable_baselines3 import DDPG
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.noise import OrnsteinUhlenbeckActionNoise
+
+import sb3_bnaf
+from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF, DecayingOrnsteinUhlenbeckNoise
+
+ENV_ID = "sb3_bnaf/Pendulum-v0"
+ALGOS = {"naf": NAF, "bnaf": BNAF, "rb_bnaf": RBBNAF, "gb_bnaf": GBBNAF, "ddpg": DDPG}
+
+
+def build(name: str, n_envs: int, buffer_size: int = 100_000):
+    env = make_vec_env(ENV_ID, n_envs=n_envs)
+    common = dict(
+        learning_rate=1e-3,
+        batch_size=128,
+        tau=0.01,
+        gamma=1.0,
+        learning_starts=128,
+        train_freq=1,
+        gradient_steps=1,
+        buffer_size=buffer_size,
+        seed=0,
+        device="cpu",
+    )
+    if name == "ddpg":
+        noise = OrnsteinUhlenbeckActionNoise(np.zeros(1), 0.3 * np.ones(1))
+        return DDPG("MlpPolicy", env, action_noise=noise, policy_kwargs=dict(net_arch=[256, 128]), **common)
+    noise = DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=1000)
+    return ALGOS[name]("MlpPolicy", env, action_noise=noise, policy_kwargs=dict(net_arch=[256, 128]), **common)
+
+
+def steps_per_second(name: str, steps: int, n_envs: int) -> float:
+    model = build(name, n_envs)
+    model.learn(256)  # warm-up: fills one batch and runs the first updates (not timed)
+    start = time.perf_counter()
+    model.learn(steps, reset_num_timesteps=False)
+    return steps / (time.perf_counter() - start)
+
+
+def buffer_memory() -> tuple[float, float]:
+    """(MB held by the arrays of a 1M-transition buffer, MB of RSS growth after filling it)."""
+    gc.collect()
+    rss_before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    model = build("bnaf", 1, buffer_size=1_000_000)
+    buffer = model.replay_buffer
+    arrays = [buffer.observations, buffer.next_observations, buffer.actions, buffer.rewards, buffer.dones, buffer.timeouts]
+    for array in arrays:
+        if array is not None:
+            array.fill(0)  # touch every page, so that the RSS counts it
+    rss_after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    return sum(a.nbytes for a in arrays if a is not None) / 2**20, rss_after - rss_before
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--steps", type=int, default=3000)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--n-envs", type=int, default=1)
+    parser.add_argument("--threads", type=int, default=None, help="torch threads (default: torch's own choice)")
+    parser.add_argument("--algos", default=",".join(ALGOS))
+    parser.add_argument("--no-memory", action="store_true")
+    args = parser.parse_args()
+    if args.threads:
+        th.set_num_threads(args.threads)
+    names = args.algos.split(",")
+    print(
+        f"# sb3-bnaf {sb3_bnaf.__version__}, torch {th.__version__}, {platform.processor() or platform.machine()}, "
+        f"{th.get_num_threads()} torch threads, n_envs={args.n_envs}, {args.steps} steps x {args.repeats} repeats"
+    )
+    results: dict[str, list[float]] = {name: [] for name in names}
+    for repeat in range(args.repeats):
+        for name in names:  # alternate the algorithms within every repeat
+            results[name].append(steps_per_second(name, args.steps, args.n_envs))
+            print(f"  repeat {repeat} {name:8s} {results[name][-1]:7.1f} steps/s", flush=True)
+    medians = {name: statistics.median(values) for name, values in results.items()}
+    print("\n| algorithm | median steps/s | ratio to DDPG |\n|---|---|---|")
+    for name in names:
+        ratio = medians[name] / medians["ddpg"] if "ddpg" in medians else float("nan")
+        print(f"| {name} | {medians[name]:.0f} | {ratio:.2f} |")
+    if not args.no_memory:
+        arrays_mb, rss_mb = buffer_memory()
+        print(f"\n1M-transition replay buffer ({ENV_ID}): arrays {arrays_mb:.1f} MiB, RSS growth {rss_mb:.1f} MiB")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,97 @@
+"""``make train``: GB-BNAF on the Van der Pol problem through the RL Zoo, then the gap to the optimum.
+
+It runs ``python -m sb3_bnaf.train`` (the Zoo's ``train``) with the project's default
+hyperparameters for ``gb_bnaf`` on ``sb3_bnaf/VanDerPol-v0`` except the budget: the paper's 1000
+episodes take about ten minutes of a free core, so the job trains :data:`EPISODES` episodes,
+with the noise decaying over them, and then
+
+* prints the greedy (deterministic) return, the optimal value J* and the gap J* - return;
+* writes the greedy trajectory beside the optimal one to ``logs/gb_bnaf_vdp_trajectory.png``.
+
+The equivalent commands::
+
+    python -m sb3_bnaf.train --algo gb_bnaf --env sb3_bnaf/VanDerPol-v0 -n 27500 -P --seed 0 \\
+        --num-threads 1 -params noise_decay_episodes:250
+    python -m sb3_bnaf.plot_trajectory --algo gb_bnaf --env sb3_bnaf/VanDerPol-v0 -f logs \\
+        -o logs/gb_bnaf_vdp_trajectory.png
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from collections.abc import Sequence
+
+from huggingface_sb3 import EnvironmentName
+from rl_zoo3.utils import get_latest_run_id
+
+from sb3_bnaf.plot_trajectory import plot_trajectory
+from sb3_bnaf.train import main as train_main
+from sb3_bnaf.zoo import episode_length
+
+__all__ = ["ALGO", "ENV_ID", "EPISODES", "main"]
+
+ALGO = "gb_bnaf"
+ENV_ID = "sb3_bnaf/VanDerPol-v0"
+#: Training episodes: a few minutes on two shared cores (GB-BNAF runs about 200 steps/s there).
+EPISODES = 250
+#: Evaluate (one greedy episode: the problem is deterministic) every this many episodes.
+EVAL_EVERY_EPISODES = 50
+
+
+def zoo_arguments(episodes: int, seed: int, folder: str) -> list[str]:
+    """The ``python -m sb3_bnaf.train`` arguments of the job."""
+    k = episode_length(ENV_ID)
+    assert k is not None
+    return [
+        "--algo", ALGO,
+        "--env", ENV_ID,
+        "-n", str(episodes * k),
+        "-P",
+        "--seed", str(seed),
+        "-f", folder,
+        # One torch thread: with the default (one per core) the small networks run many times
+        # slower on a shared two-core machine, because the threads wait for each other.
+        "--num-threads", "1",
+        "--eval-freq", str(EVAL_EVERY_EPISODES * k),
+        "--eval-episodes", "1",
+        # Quiet SB3 logger tables: the progress bar and the evaluations (with the gap) remain.
+        "--verbose", "0",
+        # The default noise decays over the paper's 1000 episodes; decay over this run instead,
+        # so that the last episodes explore as little as the paper's do.
+        "-params", f"noise_decay_episodes:{episodes}",
+    ]  # fmt: skip
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Train, roll out greedily, print return / J* / gap, plot. Returns 0."""
+    parser = argparse.ArgumentParser(prog="python -m sb3_bnaf.main_job", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--episodes", type=int, default=EPISODES, help=f"training episodes (default {EPISODES})")
+    parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    parser.add_argument("-f", "--log-folder", default="logs", help="the Zoo's log folder (default logs)")
+    parser.add_argument("-o", "--output", default=None, help="trajectory PNG (default <log folder>/gb_bnaf_vdp_trajectory.png)")
+    args = parser.parse_args(argv)
+    output = args.output or os.path.join(args.log_folder, "gb_bnaf_vdp_trajectory.png")
+
+    zoo_args = zoo_arguments(args.episodes, args.seed, args.log_folder)
+    print("python -m sb3_bnaf.train " + " ".join(zoo_args), flush=True)
+    start = time.perf_counter()
+    train_main(zoo_args)
+    train_time = time.perf_counter() - start
+
+    exp_id = get_latest_run_id(os.path.join(args.log_folder, ALGO), EnvironmentName(ENV_ID))
+    result = plot_trajectory(ALGO, ENV_ID, args.log_folder, exp_id=exp_id, output=output)
+    print()
+    print(f"GB-BNAF on {ENV_ID}: {args.episodes} episodes in {train_time:.0f} s (seed {args.seed})")
+    print(f"  greedy return  {result['return']:.5f}")
+    if result["optimal_value"] is not None:
+        print(f"  optimal J*     {result['optimal_value']:.5f}")
+        print(f"  gap J* - return {result['gap']:.5f}")
+    print(f"  trajectory     {result['path']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

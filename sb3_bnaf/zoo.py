@@ -1,0 +1,448 @@
+"""The four algorithms as first-class citizens of the RL Baselines3 Zoo.
+
+:func:`register` adds ``naf``, ``bnaf``, ``rb_bnaf`` and ``gb_bnaf`` to the Zoo's tables
+(``rl_zoo3.utils.ALGOS``, ``rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER`` and
+``HYPERPARAMS_CONVERTER``), so that the Zoo's own ``train``/``enjoy`` code paths, argument
+parsing included, accept them. :class:`ExperimentManager` extends the Zoo's experiment manager
+with what the paper's setting needs and the Zoo lacks:
+
+* the project's hyperparameter files (``hyperparams/<algo>.yml``, shipped inside the package) for
+  the four algorithms and for ``ddpg`` on the problems they cover, the Zoo's own files elsewhere;
+* the authors' exploration noise, ``noise_type: decaying-ornstein-uhlenbeck``
+  (:class:`~sb3_bnaf.common.noise.DecayingOrnsteinUhlenbeckNoise`);
+* the optimality gap: on the problems with a stored optimal value J*
+  (:func:`sb3_bnaf.optimal.reference_value`), the evaluation callback also logs
+  ``eval/optimal_value`` and ``eval/optimality_gap`` (J* minus the mean evaluation return);
+* a clearer error when a hyperparameter file has no entry for the environment.
+
+``python -m sb3_bnaf.train`` / ``python -m sb3_bnaf.enjoy`` (or ``sb3-bnaf train|enjoy``) are the
+Zoo's scripts with all this in place; see ``docs/ZOO.md``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib.resources
+import math
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import optuna
+import rl_zoo3.exp_manager
+import rl_zoo3.hyperparams_opt
+import rl_zoo3.utils
+import yaml
+from gymnasium import spaces
+from stable_baselines3.common.callbacks import EvalCallback
+from stable_baselines3.common.vec_env import VecEnv
+
+import sb3_bnaf
+from sb3_bnaf.common.noise import DecayingOrnsteinUhlenbeckNoise
+
+__all__ = [
+    "ALGO_CLASSES",
+    "DECAYING_OU",
+    "PROJECT_ALGOS",
+    "ExperimentManager",
+    "OptimalityGapEvalCallback",
+    "convert_naf_params",
+    "episode_length",
+    "hyperparams_file",
+    "hyperparams_folder",
+    "optimal_value",
+    "register",
+    "sample_bnaf_params",
+    "sample_gb_bnaf_params",
+    "sample_naf_params",
+]
+
+#: The Zoo names of this package's algorithms.
+ALGO_CLASSES: dict[str, type] = {
+    "naf": sb3_bnaf.NAF,
+    "bnaf": sb3_bnaf.BNAF,
+    "rb_bnaf": sb3_bnaf.RBBNAF,
+    "gb_bnaf": sb3_bnaf.GBBNAF,
+}
+#: The algorithms that read the project's hyperparameter files by default (DDPG is the paper's baseline).
+PROJECT_ALGOS: tuple[str, ...] = (*ALGO_CLASSES, "ddpg")
+#: The extra ``noise_type`` understood in hyperparameter files.
+DECAYING_OU = "decaying-ornstein-uhlenbeck"
+#: Hyperparameter keys of the decaying noise besides ``noise_type`` and ``noise_std``.
+_DECAY_KEYS = ("noise_decay_episodes", "noise_decay_fraction", "noise_theta", "noise_final_factor")
+#: Training budget in episodes assumed by the samplers when no experiment manager told them (the authors' runs).
+_DEFAULT_BUDGET_EPISODES = 1000
+_tuning_budget_episodes: int | None = None
+
+
+# ============================================================================ hyperparameter files
+def hyperparams_folder() -> Path:
+    """The folder of the project's hyperparameter files, inside the installed package.
+
+    In the source tree ``sb3_bnaf/hyperparams`` is a link to the top-level ``hyperparams/``
+    folder; setuptools copies its files into the wheel (``package_data``).
+    """
+    return Path(str(importlib.resources.files("sb3_bnaf").joinpath("hyperparams")))
+
+
+def hyperparams_file(algo: str) -> Path:
+    """The project's hyperparameter file of ``algo`` (``hyperparams/<algo>.yml``); it may not exist."""
+    return hyperparams_folder() / f"{algo}.yml"
+
+
+def _file_entries(path: Path) -> dict[str, Any]:
+    with open(path) as file:
+        return yaml.safe_load(file) or {}
+
+
+def default_config(algo: str, env_id: str) -> str | None:
+    """The hyperparameter file the Zoo should read for ``algo`` on ``env_id`` without ``--conf-file``.
+
+    The four algorithms always read the project's file (so a missing environment is reported
+    against it); ``ddpg`` reads it when it has an entry for ``env_id`` and the Zoo's own file
+    otherwise. None means the Zoo's default (``rl_zoo3/hyperparams/<algo>.yml``).
+    """
+    if algo not in PROJECT_ALGOS:
+        return None
+    path = hyperparams_file(algo)
+    if algo in ALGO_CLASSES:
+        return str(path)
+    if path.is_file() and env_id in _file_entries(path):
+        return str(path)
+    return None
+
+
+# ========================================================================== optimal values, episodes
+def optimal_value(env_id: str) -> float | None:
+    """The stored J* of ``env_id`` (:func:`sb3_bnaf.optimal.reference_value`), or None if it has none."""
+    try:
+        from sb3_bnaf.optimal import reference_value
+    except ImportError:  # pragma: no cover - the module ships with the package
+        return None
+    try:
+        return float(reference_value(env_id))
+    except (KeyError, FileNotFoundError):
+        return None
+
+
+def episode_length(env: str | gym.Env | VecEnv) -> int | None:
+    """Steps per episode: k of a control problem, else the id's ``max_episode_steps``, else None."""
+    if isinstance(env, VecEnv):
+        try:
+            return int(env.get_attr("num_steps", indices=[0])[0])
+        except AttributeError:
+            spec = env.get_attr("spec", indices=[0])[0]
+            return None if spec is None or spec.max_episode_steps is None else int(spec.max_episode_steps)
+    made = gym.make(env) if isinstance(env, str) else env
+    try:
+        num_steps = getattr(made.unwrapped, "num_steps", None)
+        if num_steps is not None:
+            return int(num_steps)
+        spec = made.spec
+        return None if spec is None or spec.max_episode_steps is None else int(spec.max_episode_steps)
+    finally:
+        if isinstance(env, str):
+            made.close()
+
+
+# ================================================================================== action noise
+def make_decaying_noise(
+    n_actions: int,
+    noise_std: float,
+    decay_episodes: int,
+    theta: float = 0.15,
+    final_factor: float = 0.01,
+) -> DecayingOrnsteinUhlenbeckNoise:
+    """The authors' exploration noise for ``n_actions`` actions (mean 0, in SB3's [-1, 1] units)."""
+    return DecayingOrnsteinUhlenbeckNoise(
+        mean=np.zeros(n_actions),
+        sigma=float(noise_std) * np.ones(n_actions),
+        decay_episodes=int(decay_episodes),
+        theta=float(theta),
+        final_factor=float(final_factor),
+    )
+
+
+def _decay_episodes(params: dict[str, Any], budget_episodes: int | None, where: str) -> int:
+    """``noise_decay_fraction`` of the run's episodes if given (it takes precedence), else ``noise_decay_episodes``.
+
+    The precedence lets a tuned trial (``--trial-id``, whose converter gives the fraction) override
+    a file's ``noise_decay_episodes``: the Zoo merges the two dicts, it cannot remove a key.
+    """
+    if "noise_decay_fraction" in params:
+        fraction = float(params["noise_decay_fraction"])
+        if not 0 < fraction:
+            raise ValueError(f"{where}: noise_decay_fraction must be > 0, got {fraction}")
+        budget = _DEFAULT_BUDGET_EPISODES if budget_episodes is None else budget_episodes
+        return max(1, round(fraction * budget))
+    return int(params.get("noise_decay_episodes", _DEFAULT_BUDGET_EPISODES))
+
+
+# ===================================================================================== callbacks
+class OptimalityGapEvalCallback(EvalCallback):
+    """The Zoo's evaluation callback that also logs J* and the optimality gap.
+
+    At each evaluation, besides ``eval/mean_reward``, it records ``eval/optimal_value`` (J*) and
+    ``eval/optimality_gap`` (J* minus the mean evaluation return; >= 0 up to the accuracy of J*),
+    in the same logger dump as the Zoo's keys, and prints the gap when ``verbose >= 1``.
+
+    :param eval_env: The environment used for evaluation.
+    :param optimal_value: J* of the evaluation environment.
+    :param kwargs: The remaining :class:`~stable_baselines3.common.callbacks.EvalCallback` arguments.
+    """
+
+    def __init__(self, eval_env: gym.Env | VecEnv, optimal_value: float, **kwargs: Any) -> None:
+        super().__init__(eval_env, **kwargs)
+        self.optimal_value = float(optimal_value)
+        self.last_optimality_gap = math.nan
+        self._episode_returns: list[float] = []
+
+    def _log_success_callback(self, locals_: dict[str, Any], globals_: dict[str, Any]) -> None:
+        # evaluate_policy calls this once per counted step, before the EvalCallback dumps its
+        # logger: recording here puts J* and the gap in the same dump as eval/mean_reward.
+        super()._log_success_callback(locals_, globals_)
+        if not locals_["done"]:
+            return
+        episode = locals_["info"].get("episode")
+        # Monitor's return when wrapped (evaluate_policy trusts it too), else the running sum.
+        episode_return = episode["r"] if episode is not None else locals_["current_rewards"][locals_["i"]]
+        self._episode_returns.append(float(episode_return))
+        self.last_optimality_gap = self.optimal_value - float(np.mean(self._episode_returns))
+        self.logger.record("eval/optimal_value", self.optimal_value)
+        self.logger.record("eval/optimality_gap", self.last_optimality_gap)
+
+    def _on_step(self) -> bool:
+        evaluating = self.eval_freq > 0 and self.n_calls % self.eval_freq == 0
+        if evaluating:
+            self._episode_returns = []
+        continue_training = super()._on_step()
+        if evaluating and self.verbose >= 1 and self._episode_returns:
+            print(f"Optimality gap: {self.last_optimality_gap:.5g} (J* = {self.optimal_value:.5g})")
+        return continue_training
+
+
+# ============================================================================ experiment manager
+class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
+    """The Zoo's experiment manager with the project's hyperparameter files, noise and gap logging.
+
+    It takes exactly the Zoo's arguments (``rl_zoo3.train`` builds it). Differences:
+
+    * without ``config`` (``--conf-file``), ``naf``, ``bnaf``, ``rb_bnaf``, ``gb_bnaf`` and, for
+      the environments it lists, ``ddpg`` read the project's ``hyperparams/<algo>.yml``;
+    * ``noise_type: decaying-ornstein-uhlenbeck`` with ``noise_std`` (σ), ``noise_decay_episodes``
+      (default 1000) or ``noise_decay_fraction`` (of the run's episodes; takes precedence), and optionally
+      ``noise_theta`` (0.15) and ``noise_final_factor`` (0.01);
+    * the evaluation callback (``--eval-freq``) also logs J* and the optimality gap where J* is known;
+    * a missing environment in a hyperparameter file is reported with the file and the
+      environments it does cover.
+    """
+
+    def __init__(self, args: Any, algo: str, env_id: str, *positional: Any, **kwargs: Any) -> None:
+        # The Zoo passes ``config`` by keyword; fill it in before the Zoo resolves its default.
+        if kwargs.get("config") is None:
+            kwargs["config"] = default_config(algo, env_id)
+        super().__init__(args, algo, env_id, *positional, **kwargs)
+        self.optimal_value = optimal_value(env_id)
+
+    # ---------------------------------------------------------------------- hyperparameters
+    def read_hyperparameters(self) -> tuple[dict[str, Any], dict[str, Any]]:
+        """The Zoo's reading, with a message that names the file and what it covers when the env is missing."""
+        try:
+            return super().read_hyperparameters()
+        except ValueError as error:
+            if not str(error).startswith("Hyperparameters not found"):
+                raise
+            covered = []
+            with contextlib.suppress(OSError, yaml.YAMLError, AttributeError):
+                covered = sorted(_file_entries(Path(self.config)))
+            raise ValueError(
+                f"The hyperparameter file {self.config} has no entry for the environment {self.env_name.gym_id!r} "
+                f"(algorithm {self.algo!r}); it covers: {', '.join(covered) or 'nothing'}. "
+                f"Add an entry for {self.env_name.gym_id!r} to it, or pass your own file with --conf-file."
+            ) from error
+
+    def _preprocess_action_noise(
+        self, hyperparams: dict[str, Any], saved_hyperparams: dict[str, Any], env: VecEnv
+    ) -> dict[str, Any]:
+        noise_type = hyperparams.get("noise_type")
+        is_decaying = isinstance(noise_type, str) and noise_type.strip() == DECAYING_OU
+        stray = [key for key in _DECAY_KEYS if key in hyperparams]
+        if stray and not is_decaying:
+            raise ValueError(f"{', '.join(stray)} only apply to noise_type '{DECAYING_OU}', got noise_type {noise_type!r}")
+        budget = self._budget_episodes(env)
+        if self.optimize_hyperparameters:
+            # The samplers express the noise's decay as a fraction of the run (see sample_naf_params).
+            set_tuning_budget(budget)
+        if is_decaying:
+            if not isinstance(env.action_space, spaces.Box):
+                raise ValueError(f"Action noise can only be used with Box action space, not {env.action_space}")
+            n_actions = env.action_space.shape[0]
+            where = f"{self.config} ({self.env_name.gym_id})"
+            decay_episodes = _decay_episodes(hyperparams, budget, where)
+            hyperparams["action_noise"] = make_decaying_noise(
+                n_actions,
+                hyperparams["noise_std"],
+                decay_episodes,
+                theta=hyperparams.get("noise_theta", 0.15),
+                final_factor=hyperparams.get("noise_final_factor", 0.01),
+            )
+            print(f"Applying {DECAYING_OU} noise with std {hyperparams['noise_std']}, decaying over {decay_episodes} episodes")
+            for key in ("noise_type", "noise_std", *_DECAY_KEYS):
+                hyperparams.pop(key, None)
+        # The Zoo's own noise types, and self.n_actions (used by the samplers).
+        return super()._preprocess_action_noise(hyperparams, saved_hyperparams, env)
+
+    def _budget_episodes(self, env: VecEnv) -> int | None:
+        """The run's length in episodes (of all environments together), when episodes have a fixed length."""
+        length = episode_length(env)
+        return None if not length else max(1, self.n_timesteps // length)
+
+    # ---------------------------------------------------------------------------- callbacks
+    def create_callbacks(self) -> None:
+        """The Zoo's callbacks, with its evaluation callback replaced by one that also logs the gap."""
+        super().create_callbacks()
+        if self.optimal_value is None:
+            return
+        for index, callback in enumerate(self.callbacks):
+            if type(callback) is EvalCallback:
+                # Same arguments as the Zoo's (exp_manager.create_callbacks), plus J*.
+                self.callbacks[index] = OptimalityGapEvalCallback(
+                    callback.eval_env,
+                    optimal_value=self.optimal_value,
+                    callback_on_new_best=callback.callback_on_new_best,
+                    best_model_save_path=callback.best_model_save_path,
+                    n_eval_episodes=callback.n_eval_episodes,
+                    log_path=self.save_path,
+                    eval_freq=callback.eval_freq,
+                    deterministic=callback.deterministic,
+                    verbose=callback.verbose,
+                )
+
+
+# ======================================================================================= samplers
+def set_tuning_budget(episodes: int | None) -> None:
+    """Tell the samplers how many episodes a trial trains (the decay length is sampled as a fraction of it)."""
+    global _tuning_budget_episodes
+    _tuning_budget_episodes = None if episodes is None else int(episodes)
+
+
+def _suggest_common(trial: optuna.Trial) -> dict[str, Any]:
+    """The parameters every algorithm of the family shares (the raw values Optuna stores)."""
+    return {
+        "learning_rate": trial.suggest_float("learning_rate", 1e-4, 3e-3, log=True),
+        "batch_size": trial.suggest_categorical("batch_size", [32, 64, 128, 256, 512]),
+        "tau": trial.suggest_float("tau", 1e-3, 5e-2, log=True),
+        "net_width": trial.suggest_categorical("net_width", [64, 128, 256, 512]),
+        "net_depth": trial.suggest_int("net_depth", 1, 3),
+        "noise_std": trial.suggest_float("noise_std", 0.05, 0.6),
+        "noise_decay_fraction": trial.suggest_float("noise_decay_fraction", 0.1, 1.0),
+    }
+
+
+def convert_naf_params(params: dict[str, Any]) -> dict[str, Any]:
+    """Optuna's stored parameters -> hyperparameter-file entries (``HYPERPARAMS_CONVERTER``).
+
+    The network is ``depth`` ReLU layers, the first ``width`` wide and each next one half as wide
+    (so width 256, depth 2 is the paper's 256-128); ``learning_starts`` follows the batch size
+    (training starts when the buffer holds one batch, as in the authors' runs).
+    """
+    params = dict(params)
+    width, depth = int(params.pop("net_width")), int(params.pop("net_depth"))
+    policy_kwargs: dict[str, Any] = {"net_arch": [max(8, width >> layer) for layer in range(depth)]}
+    for key in ("squash", "create_graph"):
+        if key in params:
+            policy_kwargs[key] = params.pop(key)
+    hyperparams = {
+        "learning_rate": params.pop("learning_rate"),
+        "batch_size": int(params["batch_size"]),
+        "learning_starts": int(params.pop("batch_size")),
+        "tau": params.pop("tau"),
+        "policy_kwargs": policy_kwargs,
+        "noise_type": DECAYING_OU,
+        "noise_std": params.pop("noise_std"),
+        "noise_decay_fraction": params.pop("noise_decay_fraction"),
+    }
+    hyperparams.update(params)
+    return hyperparams
+
+
+def _to_model_kwargs(hyperparams: dict[str, Any], n_actions: int) -> dict[str, Any]:
+    """File-level entries -> constructor arguments: the noise keys become an ``action_noise``."""
+    kwargs = dict(hyperparams)
+    decay_episodes = _decay_episodes(kwargs, _tuning_budget_episodes, "sampled hyperparameters")
+    kwargs["action_noise"] = make_decaying_noise(n_actions, kwargs["noise_std"], decay_episodes)
+    for key in ("noise_type", "noise_std", *_DECAY_KEYS):
+        kwargs.pop(key, None)
+    return kwargs
+
+
+def sample_naf_params(trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict) -> dict[str, Any]:
+    """Sampler for NAF: learning rate, batch size, τ, network width and depth, noise σ and decay length.
+
+    The decay length is sampled as a fraction of the trial's training episodes (``-n`` divided by
+    the episode length), so that short tuning runs explore the same schedules as long ones.
+    γ stays at the file's value (1 on the paper's finite-horizon problems).
+
+    :param trial: The Optuna trial.
+    :param n_actions: Action dimension m (for the noise).
+    :param n_envs: Number of training environments (unused: one transition per step and env).
+    :param additional_args: The Zoo's extra arguments (unused).
+    :return: Keyword arguments for the algorithm's constructor.
+    """
+    return _to_model_kwargs(convert_naf_params(_suggest_common(trial)), n_actions)
+
+
+def sample_bnaf_params(trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict) -> dict[str, Any]:
+    """Sampler for BNAF and RB-BNAF: :func:`sample_naf_params` plus the squashing ("tanh" or "clip")."""
+    params = _suggest_common(trial)
+    params["squash"] = trial.suggest_categorical("squash", ["tanh", "clip"])
+    return _to_model_kwargs(convert_naf_params(params), n_actions)
+
+
+def sample_gb_bnaf_params(trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict) -> dict[str, Any]:
+    """Sampler for GB-BNAF: :func:`sample_bnaf_params` plus ``create_graph`` (the loss through grad_x V or not)."""
+    params = _suggest_common(trial)
+    params["squash"] = trial.suggest_categorical("squash", ["tanh", "clip"])
+    params["create_graph"] = trial.suggest_categorical("create_graph", [False, True])
+    return _to_model_kwargs(convert_naf_params(params), n_actions)
+
+
+_SAMPLERS = {
+    "naf": sample_naf_params,
+    "bnaf": sample_bnaf_params,
+    "rb_bnaf": sample_bnaf_params,
+    "gb_bnaf": sample_gb_bnaf_params,
+}
+
+
+# =================================================================================== registration
+def register() -> None:
+    """Add the four algorithms to the Zoo's algorithm, sampler and converter tables (idempotent).
+
+    The Zoo builds its ``--algo`` choices from ``ALGOS`` when it parses the command line, so
+    this must run before ``rl_zoo3.train.train()`` / ``rl_zoo3.enjoy.enjoy()``; the tables are
+    shared dicts, so every Zoo module sees the additions.
+    """
+    rl_zoo3.utils.ALGOS.update(ALGO_CLASSES)
+    rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER.update(_SAMPLERS)
+    rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER.update(dict.fromkeys(ALGO_CLASSES, convert_naf_params))
+
+
+@contextlib.contextmanager
+def patched_experiment_manager() -> Iterator[None]:
+    """Within the block, ``rl_zoo3.train`` builds this module's :class:`ExperimentManager`."""
+    import rl_zoo3.train
+
+    register()
+    original = rl_zoo3.train.ExperimentManager
+    rl_zoo3.train.ExperimentManager = ExperimentManager  # type: ignore[misc]
+    try:
+        yield
+    finally:
+        rl_zoo3.train.ExperimentManager = original  # type: ignore[misc]
+
+
+# Importing this module is enough for Zoo code that runs afterwards (e.g. a notebook calling rl_zoo3).
+register()

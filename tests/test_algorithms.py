@@ -1,0 +1,193 @@
+"""The SB3 contract of NAF, BNAF, RB-BNAF and GB-BNAF: construction, learn, predict, save/load, VecEnvs."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch as th
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+import sb3_bnaf  # noqa: F401  (registers the environments)
+from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF, DecayingOrnsteinUhlenbeckNoise
+from sb3_bnaf.bnaf.policies import BNAFPolicy
+from sb3_bnaf.gb_bnaf.policies import GBBNAFPolicy
+from sb3_bnaf.naf.policies import NAFPolicy
+from sb3_bnaf.rb_bnaf.policies import RBBNAFPolicy
+
+ALGOS = [NAF, BNAF, RBBNAF, GBBNAF]
+SMALL = dict(net_arch=[32, 32])
+VDP = "sb3_bnaf/VanDerPol-v0"
+
+
+def small_model(algo, env=VDP, **kwargs):
+    kwargs.setdefault("policy_kwargs", dict(SMALL))
+    kwargs.setdefault("batch_size", 32)
+    return algo("MlpPolicy", env, **kwargs)
+
+
+def greedy_return(model, env_id=VDP, **env_kwargs):
+    env = gym.make(env_id, **env_kwargs)
+    obs, _ = env.reset()
+    total, done = 0.0, False
+    while not done:
+        action, _ = model.predict(obs, deterministic=True)
+        obs, reward, done, _, _ = env.step(action)
+        total += reward
+    return total
+
+
+def test_policy_aliases_and_defaults():
+    expected = {NAF: NAFPolicy, BNAF: BNAFPolicy, RBBNAF: RBBNAFPolicy, GBBNAF: GBBNAFPolicy}
+    for algo, policy_class in expected.items():
+        model = algo("MlpPolicy", VDP)
+        assert type(model.policy) is policy_class
+        assert (model.learning_rate, model.batch_size, model.tau, model.gamma) == (1e-3, 128, 0.01, 1.0)
+        assert model.learning_starts == 128 and model.gradient_steps == 1
+        assert model.policy.net_arch == [256, 128]
+    # Which networks each variant has: V (+ centre) (+ L).
+    assert NAF("MlpPolicy", VDP).q_net.mlp.num_nets == 3
+    assert RBBNAF("MlpPolicy", VDP).q_net.mlp.num_nets == 2
+    assert GBBNAF("MlpPolicy", VDP).q_net.mlp.num_nets == 1
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(batch_size=0), "batch_size"),
+        (dict(tau=0.0), "tau"),
+        (dict(tau=1.5), "tau"),
+        (dict(gamma=-0.1), "gamma"),
+        (dict(gamma=1.01), "gamma"),
+        (dict(loss="l1"), "loss"),
+        (dict(policy_kwargs=dict(squash="sigmoid")), "squash"),
+    ],
+)
+def test_bad_hyperparameters_are_value_errors(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        BNAF("MlpPolicy", VDP, **kwargs)
+
+
+def test_non_box_action_space_is_a_value_error():
+    for algo in ALGOS:
+        with pytest.raises(ValueError, match="Box"):
+            algo("MlpPolicy", "CartPole-v1")
+
+
+def test_rb_and_gb_need_the_model_or_explicit_kwargs():
+    with pytest.raises(ValueError, match="control_cost"):
+        RBBNAF("MlpPolicy", "Pendulum-v1")
+    with pytest.raises(ValueError, match="control_matrix"):
+        GBBNAF("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(control_cost=0.1, dt=0.05))
+    # Gymnasium's Pendulum-v1 has no time in its observation (cos, sin, thetadot).
+    model = GBBNAF(
+        "MlpPolicy",
+        "Pendulum-v1",
+        policy_kwargs=dict(control_cost=0.001, control_matrix=[[0.0], [0.0], [1.0]], dt=0.05, time_in_observation=False),
+    )
+    model.learn(200)
+    model = RBBNAF("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(control_cost=0.001, dt=0.05))
+    model.learn(200)
+
+
+def test_rb_reads_r_and_dt_from_the_environment():
+    model = RBBNAF("MlpPolicy", "sb3_bnaf/DubinsCar-v0", policy_kwargs=SMALL)
+    env = model.get_env()
+    assert model.policy.dt == pytest.approx(2 * np.pi / 63)
+    assert model.policy.problem is env.get_attr("problem")[0]
+    obs = th.zeros(1, 4)
+    precision = model.policy.parts(obs).precision
+    assert precision.item() == pytest.approx(0.05 * 2 * np.pi / 63, rel=1e-6)
+
+
+@pytest.mark.parametrize("algo", [NAF, BNAF])
+def test_naf_and_bnaf_run_on_any_box_env(algo):
+    model = small_model(algo, "Pendulum-v1", learning_starts=50)
+    model.learn(150)
+    action, _ = model.predict(model.get_env().reset(), deterministic=True)
+    assert action.shape == (1, 1) and np.all(np.abs(action) <= 2.0)
+
+
+@pytest.mark.parametrize("algo", ALGOS)
+def test_learn_predict_save_load_continue(algo, tmp_path):
+    model = small_model(algo, seed=0, action_noise=DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=5))
+    model.learn(300)
+    assert model.num_timesteps == 300 and model._n_updates > 0
+    obs = np.array([[0.0, 1.0, 0.0], [3.0, -0.5, 0.7]], dtype=np.float32)
+    actions, _ = model.predict(obs, deterministic=True)
+    assert actions.shape == (2, 1) and np.all(np.abs(actions) <= 1.0)
+    model.save(tmp_path / "model")
+    loaded = algo.load(tmp_path / "model")
+    np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], actions)
+    th.testing.assert_close(
+        loaded.policy.q_values(th.as_tensor(obs), th.zeros(2, 1)), model.policy.q_values(th.as_tensor(obs), th.zeros(2, 1))
+    )
+    # Continue training on a new environment.
+    loaded.set_env(make_vec_env(VDP, n_envs=1))
+    loaded.learn(120, reset_num_timesteps=False)
+    assert loaded.num_timesteps == 420
+
+
+@pytest.mark.parametrize("algo", ALGOS)
+def test_seeding_reproduces_a_short_run_exactly(algo):
+    def run():
+        model = small_model(algo, seed=7, action_noise=DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=3))
+        model.learn(250)
+        return [p.detach().clone() for p in model.policy.parameters()], greedy_return(model)
+
+    (params_a, return_a), (params_b, return_b) = run(), run()
+    assert return_a == return_b
+    for a, b in zip(params_a, params_b):
+        assert th.equal(a, b)
+
+
+@pytest.mark.parametrize("vec_env_cls", [DummyVecEnv, SubprocVecEnv])
+def test_vec_envs_with_several_envs(vec_env_cls):
+    env = make_vec_env(VDP, n_envs=2, vec_env_cls=vec_env_cls)
+    noise = DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=4)
+    model = small_model(GBBNAF, env, action_noise=noise, learning_starts=64)
+    model.learn(2 * 110 + 20)
+    # Both environments finished an episode; their noise copies share the count.
+    assert model.action_noise.noises[0].episodes == 2 == model.action_noise.noises[1].episodes
+    assert model.action_noise.noises[0].factor == pytest.approx(1 - 2 * 0.99 / 4)
+    env.close()
+
+
+def test_sb3_noises_and_callbacks_and_logger():
+    class Counter(BaseCallback):
+        calls = 0
+
+        def _on_step(self) -> bool:
+            Counter.calls += 1
+            return True
+
+    noises = (NormalActionNoise(np.zeros(1), 0.1 * np.ones(1)), OrnsteinUhlenbeckActionNoise(np.zeros(1), 0.2 * np.ones(1)))
+    for noise in noises:
+        model = small_model(BNAF, action_noise=noise, learning_starts=40)
+        model.learn(100, callback=Counter())
+    assert Counter.calls == 200
+    logged = model.logger.name_to_value
+    for key in ("train/loss", "train/value_mean", "train/centre_gap", "train/precision_eig_min", "train/precision_eig_max"):
+        assert key in logged
+    assert logged["train/precision_eig_min"] > 0
+
+
+def test_devices():
+    assert small_model(NAF, device="cpu").device.type == "cpu"
+    assert small_model(NAF, device="auto").device.type in ("cpu", "cuda")
+
+
+def test_nan_loss_is_an_error_not_silent():
+    model = small_model(BNAF, learning_rate=1e12, learning_starts=32)
+    with pytest.raises(FloatingPointError, match="learning_rate"):
+        model.learn(3000)
+
+
+def test_saved_model_refers_to_the_paper_problem(tmp_path):
+    model = small_model(RBBNAF)
+    model.save(tmp_path / "rb")
+    loaded = RBBNAF.load(tmp_path / "rb")
+    assert loaded.policy.problem is sb3_bnaf.problems.VAN_DER_POL
