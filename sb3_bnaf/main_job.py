@@ -27,7 +27,7 @@ from collections.abc import Sequence
 from huggingface_sb3 import EnvironmentName
 from rl_zoo3.utils import get_latest_run_id
 
-from sb3_bnaf.plot_trajectory import plot_trajectory
+from sb3_bnaf.plot_trajectory import agent_rollout, plot_rollouts
 from sb3_bnaf.train import main as train_main
 from sb3_bnaf.zoo import episode_length
 
@@ -36,9 +36,10 @@ __all__ = ["ALGO", "ENV_ID", "EPISODES", "main"]
 ALGO = "gb_bnaf"
 ENV_ID = "sb3_bnaf/VanDerPol-v0"
 #: Training episodes: a few minutes on two shared cores (GB-BNAF runs about 200 steps/s there).
-EPISODES = 250
-#: Evaluate (one greedy episode: the problem is deterministic) every this many episodes.
-EVAL_EVERY_EPISODES = 50
+EPISODES = 300
+#: Evaluate (one greedy episode: the problem is deterministic) every this many episodes; the Zoo
+#: keeps the best evaluated agent as best_model.zip, reported beside the final one.
+EVAL_EVERY_EPISODES = 10
 
 
 def zoo_arguments(episodes: int, seed: int, folder: str) -> list[str]:
@@ -71,7 +72,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--episodes", type=int, default=EPISODES, help=f"training episodes (default {EPISODES})")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     parser.add_argument("-f", "--log-folder", default="logs", help="the Zoo's log folder (default logs)")
-    parser.add_argument("-o", "--output", default=None, help="trajectory PNG (default <log folder>/gb_bnaf_vdp_trajectory.png)")
+    parser.add_argument(
+        "-o", "--output", default=None, help="trajectory PNG (default <log folder>/gb_bnaf_vdp_trajectory.png)"
+    )
     args = parser.parse_args(argv)
     output = args.output or os.path.join(args.log_folder, "gb_bnaf_vdp_trajectory.png")
 
@@ -82,14 +85,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     train_time = time.perf_counter() - start
 
     exp_id = get_latest_run_id(os.path.join(args.log_folder, ALGO), EnvironmentName(ENV_ID))
-    result = plot_trajectory(ALGO, ENV_ID, args.log_folder, exp_id=exp_id, output=output)
+    final, env_kwargs, log_path = agent_rollout(ALGO, ENV_ID, args.log_folder, exp_id)
+    rollouts = {"final model": final}
+    if os.path.isfile(os.path.join(log_path, "best_model.zip")):
+        # The Zoo's best_model.zip: the agent at the evaluation with the best greedy return.
+        rollouts["best evaluated"] = agent_rollout(ALGO, ENV_ID, args.log_folder, exp_id, load_best=True)[0]
+    reference = plot_rollouts(ENV_ID, rollouts, output, env_kwargs)
+
     print()
-    print(f"GB-BNAF on {ENV_ID}: {args.episodes} episodes in {train_time:.0f} s (seed {args.seed})")
-    print(f"  greedy return  {result['return']:.5f}")
-    if result["optimal_value"] is not None:
-        print(f"  optimal J*     {result['optimal_value']:.5f}")
-        print(f"  gap J* - return {result['gap']:.5f}")
-    print(f"  trajectory     {result['path']}")
+    print(f"GB-BNAF on {ENV_ID}: {args.episodes} episodes in {train_time:.0f} s (seed {args.seed}); J* = {reference:.5f}")
+    for label, rollout in rollouts.items():
+        print(f"  {label:<15} greedy return {rollout.value:9.5f}   gap J* - return {reference - rollout.value:8.5f}")
+    print(f"  trajectories    {output}")
+    print(f"  log folder      {log_path}")
     return 0
 
 

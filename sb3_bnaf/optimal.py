@@ -375,13 +375,15 @@ def _refine_many(
     keep: int,
     max_iter: int,
     progress: tqdm | None = None,
-) -> tuple[float, np.ndarray]:
+) -> tuple[float, np.ndarray, int]:
     """Refine the ``starts`` briefly (``brief_fun`` evaluations each), then the best ``keep`` fully.
+
+    Returns the best value, its controls and the number of starts refined.
 
     The start ranking predicts the refined ranking only roughly (a start far from any optimum
     may lie in the best basin), hence a brief look at many before the full refinement of a few.
-    When the first three brief refinements agree (a single basin, e.g. a concave problem), the
-    remaining starts are skipped.
+    As soon as three brief refinements agree on the best value (a single basin, as in a concave
+    problem), the remaining starts are skipped.
     """
     refined: list[tuple[float, np.ndarray]] = []
     for start in starts:
@@ -395,7 +397,8 @@ def _refine_many(
     finals = [_refine(disc, controls, max_iter) for _value, controls in refined[:keep]]
     if progress is not None:
         progress.update(len(finals))
-    return max(finals + refined, key=lambda item: item[0])
+    value, controls = max(finals + refined, key=lambda item: item[0])
+    return value, controls, len(refined)
 
 
 # ================================================================= global stage: dynamic programming
@@ -452,7 +455,7 @@ def _is_autonomous(disc: _Discretised, bounds: np.ndarray, rng: np.random.Genera
     reference = disc.step_batch(0.0, points, controls)
     for t in (0.37, 0.81, 1.0):
         other = disc.step_batch(t * disc.problem.horizon, points, controls)
-        if not all(np.array_equal(a, b) for a, b in zip(reference, other)):
+        if not all(np.array_equal(a, b, equal_nan=True) for a, b in zip(reference, other)):
             return False
     return True
 
@@ -569,6 +572,13 @@ def _grow_bounds(bounds: np.ndarray, states: np.ndarray, spacing: np.ndarray) ->
     return bounds, grown
 
 
+def _zoom_bounds(bounds: np.ndarray, states: np.ndarray, spacing: np.ndarray) -> np.ndarray:
+    """The trajectory's bounding box with a margin (half its extent, at least 8 cells), within ``bounds``."""
+    lo, hi = states.min(axis=0), states.max(axis=0)
+    margin = np.maximum(0.5 * (hi - lo), 8 * spacing)
+    return np.stack([np.maximum(bounds[:, 0], lo - margin), np.minimum(bounds[:, 1], hi + margin)], axis=-1)
+
+
 def _dp_stage(
     disc: _Discretised,
     points: int,
@@ -576,6 +586,7 @@ def _dp_stage(
     rng: np.random.Generator,
     verbose: bool,
     dp_substeps: int | None,
+    zoom: bool = True,
 ) -> tuple[list[np.ndarray], str]:
     """Rollouts of DP policies (coarse grids while fitting the box, then the fine grid)."""
     if disc.n > 3:
@@ -603,6 +614,11 @@ def _dp_stage(
         if not grown:
             rollouts.append(controls)
             break
+    if zoom:
+        # Zoom in on the coarse optimum: the fine grid then resolves the region the optimal path
+        # lives in (often a small part of where simple controls go). A fine rollout that reaches
+        # the edge of the zoomed box grows it again below.
+        bounds = _zoom_bounds(bounds, states, grid.spacing)
     for _ in range(3):
         grid = _value_iteration(disc, bounds, points, fine_controls, substeps, autonomous, verbose, f"DP {points}^{disc.n}")
         controls = _greedy_rollout(disc, grid, rollout_controls)
@@ -645,7 +661,7 @@ def _structured_starts(disc: _Discretised, count: int, rng: np.random.Generator)
     if len(one_switch) > quota:
         one_switch = [one_switch[i] for i in rng.choice(len(one_switch), quota, replace=False)]
     starts += [pieces([level_set[a], level_set[b]], [s]) for a, b, s in one_switch]
-    two_switch_count = max(0, (2 * count) // 3 - len(starts))
+    two_switch_count = max(0, (2 * count) // 3 - len(starts)) if len(switch_steps) >= 2 else 0
     for _ in range(two_switch_count):
         a, b, c = rng.integers(len(level_set), size=3)
         s1, s2 = np.sort(rng.choice(switch_steps, 2, replace=False))
@@ -654,7 +670,7 @@ def _structured_starts(disc: _Discretised, count: int, rng: np.random.Generator)
     tau = (np.arange(k) + 0.5) / k
     for j in range(max(0, remaining)):
         if j % 2 == 0:  # random piecewise constant with 3-6 pieces, values anywhere in the box
-            cuts = np.sort(rng.choice(np.arange(1, k), rng.integers(2, 6), replace=False))
+            cuts = np.sort(rng.choice(np.arange(1, k), min(int(rng.integers(2, 6)), k - 1), replace=False))
             values = rng.uniform(low, high, size=(len(cuts) + 1, m))
             starts.append(pieces(list(values), list(cuts)))
         else:  # random smooth: a few cosine modes around a random level, clipped to the box
@@ -695,21 +711,20 @@ def _multistart_stage(
 class _Settings:
     """Solver effort (see :func:`solve`)."""
 
-    dp_points: int
+    dp_points: tuple[int, ...]  # one DP (and one refined rollout) per grid resolution
     dp_controls: int
     num_starts: int
     num_refine: int
     keep: int
     brief_fun: int
     max_iter: int
-    dp_rollouts: int
 
 
-_DEFAULT = _Settings(
-    dp_points=241, dp_controls=41, num_starts=8192, num_refine=10, keep=2, brief_fun=60, max_iter=200, dp_rollouts=1
-)
+_DEFAULT = _Settings(dp_points=(241,), dp_controls=41, num_starts=8192, num_refine=10, keep=2, brief_fun=60, max_iter=200)
+# Which basin a DP rollout lands in depends on the grid somewhat erratically, so the thorough
+# setting tries several resolutions (and refines the best of their rollouts much longer).
 _THOROUGH = _Settings(
-    dp_points=401, dp_controls=81, num_starts=65536, num_refine=48, keep=6, brief_fun=150, max_iter=3000, dp_rollouts=3
+    dp_points=(201, 241, 281, 321, 401), dp_controls=81, num_starts=65536, num_refine=48, keep=4, brief_fun=150, max_iter=3000
 )
 
 
@@ -728,7 +743,7 @@ def solve(
     *,
     thorough: bool = False,
     method: str = "auto",
-    dp_points: int | None = None,
+    dp_points: int | Sequence[int] | None = None,
     dp_controls: int | None = None,
     dp_substeps: int | None = None,
     num_starts: int | None = None,
@@ -751,13 +766,14 @@ def solve(
         A registered environment id (made with ``gym.make(env, **env_kwargs)``) or an
         environment instance.
     thorough:
-        Spend more effort (finer DP grid, more starts and refinements, and for n <= 2 both
-        global stages): for regenerating the stored reference values.
+        Spend more effort (several DP grids, more starts, longer refinements): for regenerating
+        the stored reference values. Takes minutes.
     method:
         ``"auto"`` (DP for n <= 2, multi-start otherwise), ``"dp"``, ``"multistart"`` or
         ``"both"``.
     dp_points:
-        Grid points per state dimension (default 241; 401 when thorough).
+        Grid points per state dimension (default 241), or several resolutions, each giving a
+        rollout to refine (thorough: 201, 241, 281, 321 and 401).
     dp_controls:
         Control levels per component of the DP's control set (default 41; 81 when thorough).
         For m >= 2 the per-component levels are ``round(dp_controls ** (1 / m))``.
@@ -768,7 +784,7 @@ def solve(
         Number of structured starts of the multi-start stage (default 8192; 65536 thorough).
     num_refine:
         Number of distinct best starts refined briefly by L-BFGS-B (default 10; 48 thorough);
-        the best two (six) of those are then refined fully.
+        the best two (four) of those are then refined fully.
     max_iter:
         L-BFGS-B iterations of a full refinement (default 200; 3000 thorough).
     seed:
@@ -786,6 +802,9 @@ def solve(
         environment, computed with the environment's arithmetic.
     """
     start_time = time.perf_counter()
+    methods = ("auto", "dp", "multistart", "both")
+    if method not in methods:
+        raise ValueError(f"method must be one of {methods}, got {method!r}")
     made, env_id, kwargs = _make_env(env, env_kwargs)
     base = made.unwrapped
     for attribute in ("problem", "dt_k", "num_steps", "integrator", "substeps", "initial_state"):
@@ -797,16 +816,15 @@ def solve(
     if isinstance(env, str):
         made.close()
     settings = _THOROUGH if thorough else _DEFAULT
-    dp_points = settings.dp_points if dp_points is None else int(dp_points)
+    if dp_points is None:
+        dp_points = settings.dp_points
+    resolutions = (int(dp_points),) if isinstance(dp_points, (int, np.integer)) else tuple(int(p) for p in dp_points)
     dp_controls = settings.dp_controls if dp_controls is None else int(dp_controls)
     num_starts = settings.num_starts if num_starts is None else int(num_starts)
     num_refine = settings.num_refine if num_refine is None else int(num_refine)
     max_iter = settings.max_iter if max_iter is None else int(max_iter)
-    methods = ("auto", "dp", "multistart", "both")
-    if method not in methods:
-        raise ValueError(f"method must be one of {methods}, got {method!r}")
     if method == "auto":
-        method = ("both" if thorough else "dp") if disc.n <= 2 else "multistart"
+        method = "dp" if disc.n <= 2 else "multistart"
     rng = np.random.default_rng(seed)
     levels = dp_controls if disc.m == 1 else max(3, round(dp_controls ** (1 / disc.m)))
     history: dict[str, float] = {}
@@ -814,26 +832,38 @@ def solve(
     descriptions = []
 
     if method in ("dp", "both"):
-        rollouts, description = _dp_stage(disc, dp_points, levels, rng, verbose, dp_substeps)
-        history["dp_rollout"] = disc.simulate(rollouts[0])[0]
-        count = min(len(rollouts), settings.dp_rollouts)
-        refine_bar = tqdm(total=count, desc="L-BFGS-B", disable=not verbose, leave=False, file=sys.stderr)
-        for rollout in rollouts[: settings.dp_rollouts]:
-            candidates.append(_refine(disc, rollout, max_iter))
-            refine_bar.update(1)
-        refine_bar.close()
-        history["dp_refined"] = max(value for value, _ in candidates)
-        descriptions.append(description)
+        rollouts, stage_descriptions = [], []
+        for points in resolutions:
+            stage_rollouts, description = _dp_stage(disc, points, levels, rng, verbose, dp_substeps)
+            rollouts.append(stage_rollouts[0])  # the fine grid's rollout
+            stage_descriptions.append(description)
+        history["dp_rollout"] = max(disc.simulate(rollout)[0] for rollout in rollouts)
+        if len(rollouts) == 1:
+            candidates.append(_refine(disc, rollouts[0], max_iter))
+        else:
+            keep = min(2, len(rollouts))
+            refine_bar = tqdm(total=len(rollouts) + keep, desc="L-BFGS-B", disable=not verbose, leave=False, file=sys.stderr)
+            value, controls, _ = _refine_many(disc, rollouts, max_iter // 5, keep, max_iter, refine_bar)
+            candidates.append((value, controls))
+            refine_bar.close()
+        history["dp_refined"] = candidates[-1][0]
+        if len(resolutions) == 1:
+            descriptions.append(stage_descriptions[0])
+        else:
+            grids = ", ".join(f"{points}^{disc.n}" for points in resolutions)
+            descriptions.append(f"DP on {grids} grids ({levels ** disc.m} controls, each box fitted), greedy rollouts")
     if method in ("multistart", "both"):
         starts, returns = _multistart_stage(disc, num_starts, rng, verbose)
         chosen = _distinct_best(starts, returns, num_refine, (disc.high - disc.low) / 2)
         history["best_start"] = float(np.max(returns))
         keep = min(settings.keep, len(chosen))
         refine_bar = tqdm(total=len(chosen) + keep, desc="L-BFGS-B", disable=not verbose, leave=False, file=sys.stderr)
-        candidates.append(_refine_many(disc, chosen, settings.brief_fun, keep, max_iter, refine_bar))
+        value, controls, refined = _refine_many(disc, chosen, settings.brief_fun, keep, max_iter, refine_bar)
+        candidates.append((value, controls))
         refine_bar.close()
-        history["multistart_refined"] = candidates[-1][0]
-        descriptions.append(f"{num_starts} structured starts, best {len(chosen)} refined")
+        history["multistart_refined"] = value
+        fully = min(keep, refined)
+        descriptions.append(f"{num_starts} structured starts, the best {refined} refined briefly, {fully} of them fully")
     value, controls = max(candidates, key=lambda item: item[0])
     value, states = disc.simulate(controls)  # the reported value: the env's arithmetic, once more
     history["evaluations"] = float(disc.evaluations)
@@ -951,7 +981,7 @@ def plot_solution(
     solution:
         The optimal solution (solid lines, labelled with J*).
     path:
-        The output file (any format matplotlib writes; the Agg backend is used).
+        The output file (PNG, or any format the Agg canvas writes, by its suffix).
     extra:
         One trajectory or a list of them, each a mapping with the keys ``label`` (str),
         ``times`` (``(k' + 1,)``; default ``solution.times``), ``states`` (``(k' + 1, n)``,
@@ -965,10 +995,10 @@ def plot_solution(
     Path
         ``path``.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    # A bare Figure with the Agg canvas: no pyplot state, so callers' backends are left alone.
+    from matplotlib import rcParams
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
     extras = [] if extra is None else [extra] if isinstance(extra, Mapping) else list(extra)
     n, m = solution.states.shape[1], solution.controls.shape[1]
@@ -979,8 +1009,9 @@ def plot_solution(
         state_labels = list(problem.state_labels)
     if problem is not None and problem.control_labels:
         control_labels = list(problem.control_labels)
-    fig, axes = plt.subplots(n + m, 1, sharex=True, figsize=(8, 1.7 * (n + m) + 0.8), squeeze=False)
-    axes = axes[:, 0]
+    fig = Figure(figsize=(8, 1.7 * (n + m) + 0.8))
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(n + m, 1, sharex=True, squeeze=False)[:, 0]
     optimum_label = f"optimal (J* = {solution.value:.5g})"
     for i in range(n):
         axes[i].plot(solution.times, solution.states[:, i], color="black", lw=1.6, label=optimum_label)
@@ -988,7 +1019,7 @@ def plot_solution(
     for j in range(m):
         axes[n + j].stairs(solution.controls[:, j], solution.times, color="black", lw=1.6, label=optimum_label, baseline=None)
         axes[n + j].set_ylabel(control_labels[j])
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colors = rcParams["axes.prop_cycle"].by_key()["color"]
     for e, trajectory in enumerate(extras):
         color = colors[e % len(colors)]
         label = str(trajectory.get("label", f"trajectory {e + 1}"))
@@ -1006,12 +1037,16 @@ def plot_solution(
     axes[-1].set_xlabel("t")
     for ax in axes:
         ax.grid(alpha=0.3)
-    axes[0].legend(loc="best", fontsize="small")
+    # One legend for every trajectory, also those drawn only on the control axes.
+    legend: dict[str, Any] = {}
+    for ax in axes:
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            legend.setdefault(label, handle)
+    axes[0].legend(list(legend.values()), list(legend), loc="best", fontsize="small")
     fig.suptitle(title or f"{solution.problem_name}: J* = {solution.value:.6g}")
     fig.tight_layout()
     path = Path(path)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 

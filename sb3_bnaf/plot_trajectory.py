@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -30,7 +30,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 from sb3_bnaf.zoo import optimal_value, register
 
-__all__ = ["Rollout", "greedy_rollout", "load_agent", "main", "plot_trajectory"]
+__all__ = ["Rollout", "agent_rollout", "greedy_rollout", "load_agent", "main", "plot_rollouts", "plot_trajectory"]
 
 
 @dataclass
@@ -143,30 +143,109 @@ def greedy_rollout(model: BaseAlgorithm, env: gym.Env, normalizer: VecNormalize 
     return Rollout(np.array(times), np.array(states), np.array(controls), total)
 
 
-def _plot_plain(rollout: Rollout, path: Path, title: str) -> Path:
-    """Fallback plot for an environment without an optimal solution (e.g. gymnasium's Pendulum-v1)."""
+def _plot_plain(rollouts: Mapping[str, Rollout], path: Path, title: str) -> Path:
+    """Plot for an environment without an optimal solution (e.g. gymnasium's Pendulum-v1)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    n, m = rollout.states.shape[1], rollout.controls.shape[1]
+    first = next(iter(rollouts.values()))
+    n, m = first.states.shape[1], first.controls.shape[1]
     fig, axes = plt.subplots(n + m, 1, sharex=True, figsize=(8, 1.7 * (n + m) + 0.8), squeeze=False)
     axes = axes[:, 0]
+    for label, rollout in rollouts.items():
+        legend = f"{label} (J = {rollout.value:.5g})"
+        for i in range(n):
+            axes[i].plot(rollout.times, rollout.states[:, i], lw=1.2, label=legend)
+        for j in range(m):
+            axes[n + j].stairs(rollout.controls[:, j], rollout.times, lw=1.2, baseline=None, label=legend)
     for i in range(n):
-        axes[i].plot(rollout.times, rollout.states[:, i], lw=1.2)
         axes[i].set_ylabel(f"x{i + 1}")
     for j in range(m):
-        axes[n + j].stairs(rollout.controls[:, j], rollout.times, lw=1.2, baseline=None)
         axes[n + j].set_ylabel(f"u{j + 1}")
     axes[-1].set_xlabel("t")
     for ax in axes:
         ax.grid(alpha=0.3)
+    axes[0].legend(loc="best", fontsize="small")
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def agent_rollout(
+    algo: str,
+    env_id: str,
+    folder: str = "logs",
+    exp_id: int = 0,
+    load_best: bool = False,
+    load_checkpoint: int | None = None,
+    env_kwargs: dict[str, Any] | None = None,
+    seed: int = 0,
+    device: str = "cpu",
+) -> tuple[Rollout, dict[str, Any], str]:
+    """Load an agent (see :func:`load_agent`) and run one greedy episode on the env it was trained on.
+
+    Returns
+    -------
+    tuple
+        The rollout, the env kwargs used (``env_kwargs``, else those it was trained with) and the
+        experiment's log folder.
+    """
+    model, log_path, saved_kwargs = load_agent(algo, env_id, folder, exp_id, load_best, load_checkpoint, device)
+    kwargs = dict(saved_kwargs if env_kwargs is None else env_kwargs)
+    env = gym.make(env_id, **kwargs)
+    hyperparams, stats_path = get_saved_hyperparams(os.path.join(log_path, EnvironmentName(env_id)))
+    normalizer = None
+    if hyperparams.get("normalize") and stats_path is not None:
+        # Trained with VecNormalize (the Zoo's `normalize`): the policy expects normalised observations.
+        normalizer = VecNormalize.load(
+            os.path.join(stats_path, "vecnormalize.pkl"), DummyVecEnv([lambda: gym.make(env_id, **kwargs)])
+        )
+        normalizer.training = False
+    try:
+        return greedy_rollout(model, env, normalizer, seed=seed), kwargs, log_path
+    finally:
+        env.close()
+
+
+def plot_rollouts(
+    env_id: str,
+    rollouts: Mapping[str, Rollout],
+    path: str | Path,
+    env_kwargs: dict[str, Any] | None = None,
+    optimal: bool = True,
+) -> float | None:
+    """Plot greedy rollouts (label -> rollout) beside the optimal solution; return J* (None if unknown).
+
+    J* is the stored reference value (at the default env settings) or the value of a fresh
+    :func:`sb3_bnaf.optimal.solve`, whichever is higher (the solve is needed for the plot anyway).
+    """
+    kwargs = dict(env_kwargs or {})
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    probe = gym.make(env_id, **kwargs)
+    is_problem = hasattr(probe.unwrapped, "problem")
+    probe.close()
+    reference = optimal_value(env_id) if not kwargs else None
+    labels = " / ".join(rollouts)
+    if optimal and is_problem:
+        from sb3_bnaf.optimal import plot_solution, solve
+
+        print(f"Solving {env_id} for the optimal open-loop solution ...")
+        solution = solve(env_id, **kwargs)
+        if reference is None or solution.value > reference:
+            reference = solution.value
+        extras = [
+            {"label": label, "times": r.times, "states": r.states, "controls": r.controls, "value": r.value}
+            for label, r in rollouts.items()
+        ]
+        plot_solution(solution, path, extra=extras, title=f"{env_id}: {labels} vs optimal (J* = {reference:.5g})")
+    else:
+        _plot_plain(rollouts, path, f"{env_id}: {labels}")
+    return reference
 
 
 def plot_trajectory(
@@ -203,42 +282,11 @@ def plot_trajectory(
         ``return`` (the greedy return), ``optimal_value`` (J* or None), ``gap`` (J* - return or
         None), ``path`` (the PNG) and ``rollout``.
     """
-    model, log_path, saved_kwargs = load_agent(algo, env_id, folder, exp_id, load_best, load_checkpoint, device)
-    kwargs = dict(saved_kwargs if env_kwargs is None else env_kwargs)
-    env = gym.make(env_id, **kwargs)
-    env_name = EnvironmentName(env_id)
-    hyperparams, stats_path = get_saved_hyperparams(os.path.join(log_path, env_name))
-    normalizer = None
-    if hyperparams.get("normalize") and stats_path is not None:
-        normalizer = VecNormalize.load(os.path.join(stats_path, "vecnormalize.pkl"), DummyVecEnv([lambda: gym.make(env_id, **kwargs)]))
-        normalizer.training = False
-    rollout = greedy_rollout(model, env, normalizer, seed=seed)
-    path = Path(output) if output is not None else Path(log_path) / f"{env_name}_trajectory.png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-
-    is_problem = hasattr(env.unwrapped, "problem")
-    # J*: the stored value at default settings; a fresh solve is the reference otherwise.
-    reference = optimal_value(env_id) if not kwargs else None
-    label = f"{algo} greedy"
-    if optimal and is_problem:
-        from sb3_bnaf.optimal import plot_solution, solve
-
-        print(f"Solving {env_id} for the optimal open-loop solution ...")
-        solution = solve(env_id, **kwargs)
-        if reference is None or solution.value > reference:
-            reference = solution.value
-        extra = {
-            "label": label,
-            "times": rollout.times,
-            "states": rollout.states,
-            "controls": rollout.controls,
-            "value": rollout.value,
-        }
-        plot_solution(solution, path, extra=extra, title=f"{env_id}: {label} vs optimal (J* = {reference:.5g})")
-    else:
-        _plot_plain(rollout, path, f"{env_id}: {label} (return {rollout.value:.5g})")
-    env.close()
-
+    rollout, kwargs, log_path = agent_rollout(
+        algo, env_id, folder, exp_id, load_best, load_checkpoint, env_kwargs, seed, device
+    )
+    path = Path(output) if output is not None else Path(log_path) / f"{EnvironmentName(env_id)}_trajectory.png"
+    reference = plot_rollouts(env_id, {f"{algo} greedy": rollout}, path, kwargs, optimal)
     gap = None if reference is None else reference - rollout.value
     line = f"Greedy return on {env_id}: {rollout.value:.6g}"
     if reference is not None:

@@ -1,0 +1,439 @@
+"""The RL Zoo integration: ``sb3-bnaf train|enjoy|plot-trajectory``, hyperparameter files, samplers, Optuna storage.
+
+Budgets are tiny (a few hundred steps, 32-unit networks, one torch thread): these tests check
+the plumbing, not learning. Most runs go through the ``sb3-bnaf`` command in-process
+(:func:`sb3_bnaf.cli.main`); a few start real processes (``python -m ...``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import re
+import subprocess
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import optuna
+import pytest
+import yaml
+from huggingface_sb3 import EnvironmentName
+from optuna.trial import TrialState
+
+import sb3_bnaf
+from sb3_bnaf import BNAF, GBBNAF, NAF, PAPER_PROBLEMS, RBBNAF, DecayingOrnsteinUhlenbeckNoise
+from sb3_bnaf.cli import main as cli_main
+from sb3_bnaf.optimal import reference_value
+from sb3_bnaf.zoo import (
+    ALGO_CLASSES,
+    DECAYING_OU,
+    ExperimentManager,
+    convert_naf_params,
+    default_config,
+    episode_length,
+    hyperparams_file,
+    hyperparams_folder,
+    sample_bnaf_params,
+    sample_gb_bnaf_params,
+    sample_naf_params,
+    set_tuning_budget,
+)
+
+REPO = Path(__file__).resolve().parents[1]
+PROBLEMS = list(PAPER_PROBLEMS)
+ZOO_ALGOS = [*ALGO_CLASSES, "ddpg"]
+CLASSES = {"naf": NAF, "bnaf": BNAF, "rb_bnaf": RBBNAF, "gb_bnaf": GBBNAF}
+# Small and quick: one thread (the default thread pool slows small networks down on few cores).
+TINY = ["--num-threads", "1", "--verbose", "0", "-params", "policy_kwargs:dict(net_arch=[32])"]
+GAP_LINE = re.compile(r"return (-?[\d.e+-]+) \+/- \S+, J\* = (-?[\d.e+-]+), gap = (-?[\d.e+-]+)")
+
+
+def _env_name(env_id: str) -> str:
+    return str(EnvironmentName(env_id))
+
+
+def _train(tmp_path: Path, algo: str, env_id: str, *extra: str, n: int = 300) -> Path:
+    """Train through the CLI (in-process); return the Zoo's experiment folder."""
+    args = ["train", "--algo", algo, "--env", env_id, "-n", str(n), "-f", str(tmp_path), "--seed", "0", "--eval-freq", "-1"]
+    assert cli_main([*args, *TINY, *extra]) == 0
+    runs = sorted((tmp_path / algo).glob(f"{_env_name(env_id)}_*"))
+    assert runs, f"no experiment folder under {tmp_path / algo}"
+    return runs[-1]
+
+
+def _subprocess(*args: str, cwd: Path | None = None, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=300)
+
+
+# =============================================================================== hyperparameters
+def _entries(algo: str) -> dict:
+    with open(hyperparams_file(algo)) as file:
+        return yaml.safe_load(file)
+
+
+@pytest.mark.parametrize("algo", ZOO_ALGOS)
+def test_hyperparameter_files_have_the_authors_settings(algo: str) -> None:
+    entries = _entries(algo)
+    for env_id in PROBLEMS:
+        entry = entries[env_id]
+        assert entry["n_timesteps"] == 1000 * episode_length(env_id)  # 1000 episodes
+        assert entry["learning_rate"] == 1e-3
+        assert entry["batch_size"] == 128
+        assert entry["tau"] == 0.01
+        assert entry["gamma"] == 1
+        assert entry["learning_starts"] == 128
+        assert entry["train_freq"] == 1 and entry["gradient_steps"] == 1
+        assert eval(entry["policy_kwargs"]) == {"net_arch": [256, 128]}
+        assert entry["noise_type"] == DECAYING_OU
+        assert entry["noise_std"] == 0.3 and entry["noise_decay_episodes"] == 1000
+    if algo in ("naf", "bnaf", "ddpg"):
+        assert {"Pendulum-v1", "MountainCarContinuous-v0"} <= set(entries)
+
+
+def test_hyperparameter_files_ship_inside_the_package() -> None:
+    folder = hyperparams_folder()
+    assert folder.is_relative_to(Path(sb3_bnaf.__file__).parent)
+    for algo in ZOO_ALGOS:
+        # The package's files are the top-level hyperparams/ files (a link in the source tree).
+        assert (folder / f"{algo}.yml").read_text() == (REPO / "hyperparams" / f"{algo}.yml").read_text()
+
+
+def test_default_config_resolution() -> None:
+    for algo in ALGO_CLASSES:
+        assert default_config(algo, "sb3_bnaf/VanDerPol-v0") == str(hyperparams_file(algo))
+        # An environment the file lacks still resolves to the project's file, which then names it.
+        assert default_config(algo, "CartPole-v1") == str(hyperparams_file(algo))
+    assert default_config("ddpg", "sb3_bnaf/DubinsCar-v0") == str(hyperparams_file("ddpg"))
+    assert default_config("ddpg", "Pendulum-v1") == str(hyperparams_file("ddpg"))
+    assert default_config("ddpg", "LunarLanderContinuous-v3") is None  # the Zoo's own file
+    assert default_config("td3", "sb3_bnaf/VanDerPol-v0") is None
+
+
+def _manager(
+    tmp_path: Path, algo: str, env_id: str, hyperparams: dict | None = None, n_timesteps: int = 0
+) -> ExperimentManager:
+    return ExperimentManager(
+        argparse.Namespace(), algo, env_id, str(tmp_path), n_timesteps=n_timesteps, eval_freq=-1, hyperparams=hyperparams
+    )
+
+
+def test_decaying_noise_from_the_file(tmp_path: Path) -> None:
+    model, saved = _manager(tmp_path, "rb_bnaf", "sb3_bnaf/TargetProblem-v0").setup_experiment()
+    noise = model.action_noise
+    assert isinstance(noise, DecayingOrnsteinUhlenbeckNoise)
+    assert noise.decay_episodes == 1000 and noise.final_factor == 0.01
+    np.testing.assert_allclose(noise._sigma, [0.3, 0.3])
+    assert noise._theta == 0.15
+    assert (model.lr_schedule(1.0), model.batch_size, model.tau, model.gamma, model.learning_starts) == (
+        1e-3,
+        128,
+        0.01,
+        1,
+        128,
+    )
+    assert saved["noise_type"] == DECAYING_OU  # config.yml keeps the file's spelling
+
+
+def test_decay_fraction_and_stray_noise_keys(tmp_path: Path) -> None:
+    hyperparams = {"noise_decay_fraction": 0.5, "noise_theta": 0.2, "noise_final_factor": 0.1}
+    model, _ = _manager(tmp_path, "naf", "sb3_bnaf/VanDerPol-v0", hyperparams, n_timesteps=2200).setup_experiment()
+    assert model.action_noise.decay_episodes == 10  # half of 2200 / 110 episodes
+    assert (model.action_noise._theta, model.action_noise.final_factor) == (0.2, 0.1)
+    manager = _manager(tmp_path, "naf", "sb3_bnaf/VanDerPol-v0", {"noise_type": "normal", "noise_decay_episodes": 10})
+    with pytest.raises(ValueError, match="only apply to noise_type 'decaying-ornstein-uhlenbeck'"):
+        manager.setup_experiment()
+
+
+# ===================================================================================== samplers
+_BASE_PARAMS = {
+    "learning_rate": 5e-4,
+    "batch_size": 64,
+    "tau": 0.02,
+    "net_width": 256,
+    "net_depth": 2,
+    "noise_std": 0.2,
+    "noise_decay_fraction": 0.5,
+}
+
+
+def _fixed(**params) -> optuna.trial.FixedTrial:
+    return optuna.trial.FixedTrial({**_BASE_PARAMS, **params})
+
+
+def test_samplers() -> None:
+    set_tuning_budget(400)
+    try:
+        kwargs = sample_naf_params(_fixed(), n_actions=2, n_envs=1, additional_args={})
+        assert kwargs["policy_kwargs"] == {"net_arch": [256, 128]}
+        assert (kwargs["learning_rate"], kwargs["batch_size"], kwargs["learning_starts"], kwargs["tau"]) == (
+            5e-4,
+            64,
+            64,
+            0.02,
+        )
+        assert isinstance(kwargs["action_noise"], DecayingOrnsteinUhlenbeckNoise)
+        assert kwargs["action_noise"].decay_episodes == 200
+        np.testing.assert_allclose(kwargs["action_noise"]._sigma, [0.2, 0.2])
+        kwargs = sample_bnaf_params(_fixed(squash="clip", net_depth=3), 1, 1, {})
+        assert kwargs["policy_kwargs"] == {"net_arch": [256, 128, 64], "squash": "clip"}
+        kwargs = sample_gb_bnaf_params(_fixed(squash="tanh", create_graph=True), 1, 1, {})
+        assert kwargs["policy_kwargs"] == {"net_arch": [256, 128], "squash": "tanh", "create_graph": True}
+    finally:
+        set_tuning_budget(None)
+    # The converter (--trial-id) gives file-level entries, the noise as a fraction of the run.
+    converted = convert_naf_params({**_BASE_PARAMS, "squash": "clip"})
+    assert converted["noise_type"] == DECAYING_OU and converted["noise_decay_fraction"] == 0.5
+    assert converted["policy_kwargs"]["squash"] == "clip"
+    from rl_zoo3.hyperparams_opt import HYPERPARAMS_CONVERTER, HYPERPARAMS_SAMPLER
+    from rl_zoo3.utils import ALGOS
+
+    for algo, cls in CLASSES.items():
+        assert ALGOS[algo] is cls and algo in HYPERPARAMS_SAMPLER and algo in HYPERPARAMS_CONVERTER
+
+
+# ======================================================================== train / enjoy matrix
+@pytest.mark.parametrize("env_id", PROBLEMS)
+@pytest.mark.parametrize("algo", ZOO_ALGOS)
+def test_train_load_enjoy(tmp_path: Path, capsys: pytest.CaptureFixture, algo: str, env_id: str) -> None:
+    run = _train(tmp_path, algo, env_id)
+    name = _env_name(env_id)
+    assert run.name == f"{name}_1"
+    config = yaml.load((run / name / "config.yml").read_text(), Loader=yaml.UnsafeLoader)
+    assert config["noise_type"] == DECAYING_OU  # the project's file was read
+    model_path = run / f"{name}.zip"
+    if algo == "ddpg":
+        from stable_baselines3 import DDPG
+
+        model = DDPG.load(model_path, buffer_size=1)
+    else:
+        model = CLASSES[algo].load(model_path, buffer_size=1)
+    assert model.num_timesteps == 300
+    assert model.action_space.shape == (PAPER_PROBLEMS[env_id].m,)
+
+    capsys.readouterr()
+    k = episode_length(env_id)
+    assert cli_main(["enjoy", "--algo", algo, "--env", env_id, "-f", str(tmp_path), "--no-render", "-n", str(k)]) == 0
+    out = capsys.readouterr().out
+    match = GAP_LINE.search(out)
+    assert match, out
+    value, optimum, gap = (float(group) for group in match.groups())
+    assert optimum == pytest.approx(reference_value(env_id), rel=1e-5)
+    assert gap == pytest.approx(optimum - value, rel=1e-4, abs=1e-4)  # printed to 6 significant digits
+    assert gap >= -1e-6  # nothing beats J*
+
+
+def test_enjoy_without_no_render_and_exp_id(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    _train(tmp_path, "naf", "sb3_bnaf/Pendulum-v0", n=150)
+    _train(tmp_path, "naf", "sb3_bnaf/Pendulum-v0", n=150)
+    capsys.readouterr()
+    # No --no-render: the problems have no on-screen rendering, so enjoy turns it off itself.
+    assert (
+        cli_main(
+            ["enjoy", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", "-f", str(tmp_path), "--exp-id", "1", "-n", "100"]
+        )
+        == 0
+    )
+    out = capsys.readouterr().out
+    assert "sb3_bnaf-Pendulum-v0_1" in out and "over 2 episode(s)" in out
+
+
+def test_eval_callback_logs_the_gap(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    args = ["train", "--algo", "bnaf", "--env", "sb3_bnaf/DubinsCar-v0", "-n", "252", "-f", str(tmp_path), "--seed", "0"]
+    assert cli_main([*args, "--eval-freq", "126", "--eval-episodes", "2", "-params", "policy_kwargs:dict(net_arch=[32])"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("Optimality gap:") == 2
+    assert "eval/optimal_value" in out or "optimal_value" in out
+    assert "optimality_gap" in out
+    evaluations = np.load(next(tmp_path.glob("bnaf/*/evaluations.npz")))
+    mean_return = float(np.mean(evaluations["results"][-1]))
+    gaps = [float(v) for v in re.findall(r"Optimality gap: (-?[\d.e+-]+)", out)]
+    assert gaps[-1] == pytest.approx(reference_value("sb3_bnaf/DubinsCar-v0") - mean_return, rel=1e-3, abs=1e-4)
+
+
+def test_zoo_flags_checkpoint_continue_and_progress(tmp_path: Path) -> None:
+    run = _train(tmp_path, "gb_bnaf", "sb3_bnaf/VanDerPol-v0", "--save-freq", "100", "-P")
+    checkpoints = sorted(run.glob("rl_model_*_steps.zip"))
+    assert [path.name for path in checkpoints] == [
+        "rl_model_100_steps.zip",
+        "rl_model_200_steps.zip",
+        "rl_model_300_steps.zip",
+    ]
+    model_path = run / f"{_env_name('sb3_bnaf/VanDerPol-v0')}.zip"
+    # -i: continue training the saved agent (the Zoo's path; policy_kwargs are taken from the file).
+    args = [
+        "train",
+        "--algo",
+        "gb_bnaf",
+        "--env",
+        "sb3_bnaf/VanDerPol-v0",
+        "-n",
+        "110",
+        "-f",
+        str(tmp_path),
+        "-i",
+        str(model_path),
+    ]
+    assert cli_main([*args, "--num-threads", "1", "--verbose", "0", "--eval-freq", "-1"]) == 0
+    continued = GBBNAF.load(tmp_path / "gb_bnaf" / f"{_env_name('sb3_bnaf/VanDerPol-v0')}_2" / model_path.name, buffer_size=1)
+    # The saved agent was loaded (its 32-unit network, not the file's 256-128) and trained on.
+    assert continued.policy_kwargs["net_arch"] == [32]
+    assert continued.num_timesteps == 110  # the Zoo restarts the step count
+
+
+@pytest.fixture
+def quick_solve(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A coarse optimal solve (a few seconds less per call): these tests check the plumbing, not J*."""
+    import sb3_bnaf.optimal
+
+    monkeypatch.setattr(
+        sb3_bnaf.optimal, "solve", functools.partial(sb3_bnaf.optimal.solve, dp_points=41, dp_controls=9, max_iter=30)
+    )
+
+
+def test_plot_trajectory(tmp_path: Path, capsys: pytest.CaptureFixture, quick_solve: None) -> None:
+    env_id = "sb3_bnaf/Pendulum-v0"
+    _train(tmp_path, "rb_bnaf", env_id, n=150)
+    output = tmp_path / "trajectory.png"
+    capsys.readouterr()
+    assert cli_main(["plot-trajectory", "--algo", "rb_bnaf", "--env", env_id, "-f", str(tmp_path), "-o", str(output)]) == 0
+    out = capsys.readouterr().out
+    assert output.stat().st_size > 10_000 and output.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    match = re.search(r"Greedy return on \S+: (-?[\d.e+-]+), J\* = (-?[\d.e+-]+), gap = (-?[\d.e+-]+)", out)
+    assert match, out
+    value, optimum, gap = (float(group) for group in match.groups())
+    assert optimum >= reference_value(env_id) - 1e-9 and gap == pytest.approx(optimum - value, rel=1e-4, abs=1e-4)
+    # Default output: beside the model, in the Zoo's experiment folder.
+    assert cli_main(["plot-trajectory", "--algo", "rb_bnaf", "--env", env_id, "-f", str(tmp_path), "--no-optimal"]) == 0
+    assert (tmp_path / "rb_bnaf" / f"{_env_name(env_id)}_1" / f"{_env_name(env_id)}_trajectory.png").is_file()
+
+
+def test_main_job_runs(tmp_path: Path, capsys: pytest.CaptureFixture, quick_solve: None) -> None:
+    from sb3_bnaf.main_job import main
+
+    assert main(["--episodes", "2", "-f", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert (tmp_path / "gb_bnaf_vdp_trajectory.png").is_file()
+    assert re.search(r"final model +greedy return +-?[\d.]+ +gap J\* - return +-?[\d.]+", out), out
+    assert "J* = " in out
+
+
+# =============================================================================== optimisation
+@pytest.mark.parametrize("algo", list(ALGO_CLASSES))
+def test_optimize(tmp_path: Path, algo: str) -> None:
+    storage, load_study = _storage("sqlite" if algo == "naf" else "journal", tmp_path)
+    args = ["train", "--algo", algo, "--env", "sb3_bnaf/Pendulum-v0", "-n", "200", "-f", str(tmp_path), "--seed", "0"]
+    args += ["-optimize", "--n-trials", "2", "--n-evaluations", "1", "--eval-episodes", "1", "--no-optim-plots"]
+    args += ["--storage", storage, "--study-name", "s", "--num-threads", "1", "--verbose", "0"]
+    assert cli_main(args) == 0
+    trials = load_study("s").trials
+    assert [trial.state for trial in trials] == [TrialState.COMPLETE] * 2
+    params = set(trials[0].params)
+    assert {"learning_rate", "batch_size", "tau", "net_width", "net_depth", "noise_std", "noise_decay_fraction"} <= params
+    assert ("squash" in params) == (algo != "naf")
+    assert ("create_graph" in params) == (algo == "gb_bnaf")
+    assert list((tmp_path / algo).glob("report_*.csv"))  # the Zoo's report (pandas)
+
+
+def _storage(kind: str, tmp_path: Path) -> tuple[str, Callable[[str], optuna.Study]]:
+    """The --storage argument of a kind, and a loader of a study from it (after the workers made it)."""
+    if kind == "sqlite":
+        url = f"sqlite:///{tmp_path / 'study.db'}"
+        return url, lambda name: optuna.load_study(study_name=name, storage=url)
+    from optuna.storages import JournalStorage
+    from optuna.storages.journal import JournalFileBackend
+
+    path = str(tmp_path / "shared" / "study.log")  # the Zoo creates the folder
+    return path, lambda name: optuna.load_study(study_name=name, storage=JournalStorage(JournalFileBackend(path)))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kind", ["journal", "sqlite"])
+def test_two_workers_share_one_storage(tmp_path: Path, kind: str) -> None:
+    """Two processes tune one study through one storage: all 2 x 3 trials are there, once each."""
+    storage, load_study = _storage(kind, tmp_path)
+    command = ["-m", "sb3_bnaf.train", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", "-n", "100", "-optimize"]
+    command += ["--n-trials", "3", "--n-evaluations", "1", "--eval-episodes", "1", "--no-optim-plots", "--num-threads", "1"]
+    command += [
+        "--storage",
+        str(storage),
+        "--study-name",
+        "shared",
+        "--verbose",
+        "0",
+        "-params",
+        "policy_kwargs:dict(net_arch=[32])",
+    ]
+    workers = []
+    for i in range(2):
+        worker_command = [sys.executable, *command, "-f", str(tmp_path / f"w{i}"), "--seed", str(i)]
+        workers.append(subprocess.Popen(worker_command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True))
+    outputs = [worker.communicate(timeout=300)[0] for worker in workers]
+    for worker, output in zip(workers, outputs):
+        assert worker.returncode == 0, output[-3000:]
+    study = load_study("shared")
+    assert len(study.trials) == 6
+    assert sorted(trial.number for trial in study.trials) == list(range(6))
+    assert all(trial.state == TrialState.COMPLETE for trial in study.trials)
+    # Each worker ran its own 3 (their parameter sets differ: the samplers are seeded differently).
+    assert len({tuple(sorted(trial.params.items())) for trial in study.trials}) == 6
+
+
+# ================================================================================== bad input
+def test_unknown_algorithm_lists_the_choices(capsys: pytest.CaptureFixture) -> None:
+    for command in ("train", "enjoy", "plot-trajectory"):
+        with pytest.raises(SystemExit) as exit_info:
+            cli_main([command, "--algo", "nope", "--env", "sb3_bnaf/VanDerPol-v0"])
+        assert exit_info.value.code == 2
+        err = capsys.readouterr().err
+        assert "invalid choice: 'nope'" in err and all(f"'{algo}'" in err for algo in ZOO_ALGOS)
+    with pytest.raises(SystemExit) as exit_info:
+        cli_main(["fly"])
+    assert exit_info.value.code == 2
+    assert "choose from 'train', 'enjoy', 'optimal', 'plot-trajectory'" in capsys.readouterr().err
+
+
+def test_unknown_environment(tmp_path: Path) -> None:
+    with pytest.raises(
+        ValueError, match=r"sb3_bnaf/VanDerPol-v9 not found in gym registry, you maybe meant sb3_bnaf/VanDerPol-v0"
+    ):
+        cli_main(["train", "--algo", "naf", "--env", "sb3_bnaf/VanDerPol-v9", "-f", str(tmp_path)])
+    result = _subprocess("-m", "sb3_bnaf.cli", "train", "--algo", "naf", "--env", "NoSuchEnv-v0", "-f", str(tmp_path))
+    assert result.returncode != 0
+    assert "NoSuchEnv-v0 not found in gym registry" in result.stderr
+
+
+def test_problem_missing_from_a_hyperparameter_file(tmp_path: Path) -> None:
+    path = re.escape(str(hyperparams_file("rb_bnaf")))
+    with pytest.raises(
+        ValueError, match=rf"{path} has no entry for the environment 'Pendulum-v1'.*covers: sb3_bnaf/DubinsCar-v0"
+    ):
+        cli_main(["train", "--algo", "rb_bnaf", "--env", "Pendulum-v1", "-f", str(tmp_path)])
+    conf = tmp_path / "mine.yml"
+    conf.write_text(yaml.safe_dump({"sb3_bnaf/VanDerPol-v0": {"n_timesteps": 100, "policy": "MlpPolicy"}}))
+    with pytest.raises(ValueError, match=rf"{re.escape(str(conf))} has no entry for the environment 'sb3_bnaf/Pendulum-v0'"):
+        cli_main(["train", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", "-f", str(tmp_path), "-conf", str(conf)])
+
+
+def test_python_m_entry_points(tmp_path: Path) -> None:
+    """The modules run as scripts (``python -m``), as the docs and ``make train`` use them."""
+    env_id = "sb3_bnaf/TargetProblem-v0"
+    result = _subprocess("-m", "sb3_bnaf.train", "--algo", "naf", "--env", env_id, "-n", "200", "-f", str(tmp_path), *TINY)
+    assert result.returncode == 0, result.stderr[-3000:]
+    result = _subprocess(
+        "-m", "sb3_bnaf.enjoy", "--algo", "naf", "--env", env_id, "-f", str(tmp_path), "--no-render", "-n", "100"
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert GAP_LINE.search(result.stdout), result.stdout
+    help_text = _subprocess("-m", "sb3_bnaf.cli", "--help").stdout
+    assert all(command in help_text for command in ("train", "enjoy", "optimal", "plot-trajectory"))
+
+
+def test_setup_cfg_declares_the_console_script_and_the_files() -> None:
+    import configparser
+
+    config = configparser.ConfigParser()
+    config.read(REPO / "setup.cfg")
+    assert "sb3-bnaf = sb3_bnaf.cli:main" in config["options.entry_points"]["console_scripts"]
+    assert "hyperparams/*.yml" in config["options.package_data"]["sb3_bnaf"]
