@@ -3,8 +3,8 @@
 Every flag of ``rl_zoo3 enjoy`` works unchanged (``--algo``, ``--env``, ``-f``, ``--exp-id``,
 ``-n``, ``--no-render``, ``--load-best``, ...). On a problem with a stored optimal value J*
 (:func:`sb3_bnaf.optimal.reference_value`) it finally prints the mean episode return beside J*
-and the gap J* - return. The paper's problems have no on-screen ("human") rendering, so on them
-rendering is switched off, as with ``--no-render``. Example::
+and the gap J* - return. On an environment without on-screen ("human") rendering, such as the
+paper's problems, rendering is switched off, as with ``--no-render``. Example::
 
     python -m sb3_bnaf.enjoy --algo gb_bnaf --env sb3_bnaf/VanDerPol-v0 -f logs --no-render -n 110
 """
@@ -39,6 +39,7 @@ class EpisodeReturnRecorder(VecEnvWrapper):
         super().__init__(venv)
         self.env_id = env_id
         self.episode_returns: list[float] = []
+        self.env_kwargs: dict[str, Any] = {}
         self._render = render
         self._running = np.zeros(self.num_envs, dtype=np.float64)
 
@@ -67,11 +68,14 @@ def format_gap(env_id: str, returns: Sequence[float], optimum: float) -> str:
     )
 
 
-def _has_human_render(env_id: str) -> bool:
-    entry_point = gym.spec(env_id).entry_point
-    if isinstance(entry_point, str) and entry_point.startswith("sb3_bnaf."):
-        return False  # ControlProblemEnv renders rgb_array only
-    return True
+def _has_human_render(env_id: str, env_kwargs: dict[str, Any] | None) -> bool:
+    """Whether the environment offers on-screen rendering (``render_mode="human"``)."""
+    kwargs = {key: value for key, value in (env_kwargs or {}).items() if key != "render_mode"}
+    env = gym.make(env_id, **kwargs)
+    try:
+        return "human" in env.metadata.get("render_modes", [])
+    finally:
+        env.close()
 
 
 @contextlib.contextmanager
@@ -83,10 +87,11 @@ def _recording(recorders: list[EpisodeReturnRecorder]) -> Iterator[None]:
 
     def create_test_env(env_id: str, *args: Any, **kwargs: Any) -> VecEnv:
         render = kwargs.get("should_render", True)
-        if render and not _has_human_render(env_id):
+        if render and not _has_human_render(env_id, kwargs.get("env_kwargs")):
             print(f"{env_id} has no on-screen rendering: running without it (as with --no-render)")
             kwargs["should_render"] = render = False
         recorder = EpisodeReturnRecorder(original(env_id, *args, **kwargs), env_id, render=render)
+        recorder.env_kwargs = dict(kwargs.get("env_kwargs") or {})
         recorders.append(recorder)
         return recorder
 
@@ -119,8 +124,13 @@ def main(argv: Sequence[str] | None = None, prog: str = "python -m sb3_bnaf.enjo
     with _recording(recorders), patched_argv(prog, argv):
         rl_zoo3.enjoy.enjoy()
     for recorder in recorders:
-        optimum = optimal_value(recorder.env_id)
+        optimum = optimal_value(recorder.env_id, recorder.env_kwargs)
         if optimum is None:
+            if optimal_value(recorder.env_id) is not None:
+                print(
+                    f"No optimality gap: the stored J* of {recorder.env_id} is for its default settings, not "
+                    f"{recorder.env_kwargs}; compute J* with: sb3-bnaf optimal --env {recorder.env_id} ..."
+                )
             continue
         if recorder.episode_returns:
             print(format_gap(recorder.env_id, recorder.episode_returns, optimum))

@@ -2,18 +2,22 @@
 
 It runs ``python -m sb3_bnaf.train`` (the Zoo's ``train``) with the project's default
 hyperparameters for ``gb_bnaf`` on ``sb3_bnaf/VanDerPol-v0`` except the budget: the paper's 1000
-episodes take about ten minutes of a free core, so the job trains :data:`EPISODES` episodes,
-with the noise decaying over them, and then
+episodes take about ten minutes of a free core, so the job trains :data:`EPISODES` episodes
+(about four minutes on two shared cores), with the noise decaying over them, evaluating one
+greedy episode every :data:`EVAL_EVERY_EPISODES` episodes (the log shows the gap to J*). Then
 
-* prints the greedy (deterministic) return, the optimal value J* and the gap J* - return;
-* writes the greedy trajectory beside the optimal one to ``logs/gb_bnaf_vdp_trajectory.png``.
+* it prints the greedy (deterministic) return, the optimal value J* and the gap J* - return of
+  the final agent and of the Zoo's ``best_model.zip`` (the agent at its best evaluation: GB-BNAF's
+  greedy return still swings from one evaluation to the next at this budget);
+* it writes both greedy trajectories beside the optimal one to ``logs/gb_bnaf_vdp_trajectory.png``.
 
 The equivalent commands::
 
-    python -m sb3_bnaf.train --algo gb_bnaf --env sb3_bnaf/VanDerPol-v0 -n 27500 -P --seed 0 \\
-        --num-threads 1 -params noise_decay_episodes:250
+    python -m sb3_bnaf.train --algo gb_bnaf --env sb3_bnaf/VanDerPol-v0 -n 33000 -P --seed 0 \\
+        --num-threads 1 --eval-freq 1100 --eval-episodes 1 -params noise_decay_episodes:300
+    python -m sb3_bnaf.enjoy --algo gb_bnaf --env sb3_bnaf/VanDerPol-v0 -f logs -n 110 [--load-best]
     python -m sb3_bnaf.plot_trajectory --algo gb_bnaf --env sb3_bnaf/VanDerPol-v0 -f logs \\
-        -o logs/gb_bnaf_vdp_trajectory.png
+        -o logs/gb_bnaf_vdp_trajectory.png [--load-best]
 """
 
 from __future__ import annotations
@@ -35,7 +39,7 @@ __all__ = ["ALGO", "ENV_ID", "EPISODES", "main"]
 
 ALGO = "gb_bnaf"
 ENV_ID = "sb3_bnaf/VanDerPol-v0"
-#: Training episodes: a few minutes on two shared cores (GB-BNAF runs about 200 steps/s there).
+#: Training episodes: about four minutes on two shared cores (GB-BNAF runs 150-250 steps/s there).
 EPISODES = 300
 #: Evaluate (one greedy episode: the problem is deterministic) every this many episodes; the Zoo
 #: keeps the best evaluated agent as best_model.zip, reported beside the final one.

@@ -229,7 +229,7 @@ def plot_rollouts(
     probe = gym.make(env_id, **kwargs)
     is_problem = hasattr(probe.unwrapped, "problem")
     probe.close()
-    reference = optimal_value(env_id) if not kwargs else None
+    reference = optimal_value(env_id, kwargs)
     labels = " / ".join(rollouts)
     if optimal and is_problem:
         from sb3_bnaf.optimal import plot_solution, solve

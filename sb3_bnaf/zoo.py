@@ -115,11 +115,15 @@ def default_config(algo: str, env_id: str) -> str | None:
 
 
 # ========================================================================== optimal values, episodes
-def optimal_value(env_id: str) -> float | None:
-    """The stored J* of ``env_id`` (:func:`sb3_bnaf.optimal.reference_value`), or None if it has none."""
-    try:
-        from sb3_bnaf.optimal import reference_value
-    except ImportError:  # pragma: no cover - the module ships with the package
+def optimal_value(env_id: str, env_kwargs: dict[str, Any] | None = None) -> float | None:
+    """The stored J* of ``env_id`` (:func:`sb3_bnaf.optimal.reference_value`), or None if it has none.
+
+    The stored values are for the default environment settings: with other ``env_kwargs``
+    (``dt``, ``integrator``, ...) there is no stored J* (``sb3-bnaf optimal`` computes one).
+    """
+    from sb3_bnaf.optimal import reference_value
+
+    if any(key != "render_mode" for key in env_kwargs or {}):
         return None
     try:
         return float(reference_value(env_id))
@@ -244,7 +248,7 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
         if kwargs.get("config") is None:
             kwargs["config"] = default_config(algo, env_id)
         super().__init__(args, algo, env_id, *positional, **kwargs)
-        self.optimal_value = optimal_value(env_id)
+        self.optimal_value: float | None = None
 
     # ---------------------------------------------------------------------- hyperparameters
     def read_hyperparameters(self) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -303,6 +307,8 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
     def create_callbacks(self) -> None:
         """The Zoo's callbacks, with its evaluation callback replaced by one that also logs the gap."""
         super().create_callbacks()
+        # J* of the evaluation env (the Zoo has settled its kwargs by now).
+        self.optimal_value = optimal_value(self.env_name.gym_id, self.eval_env_kwargs)
         if self.optimal_value is None:
             return
         for index, callback in enumerate(self.callbacks):

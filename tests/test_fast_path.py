@@ -1,0 +1,118 @@
+"""The fast path (stacked networks, fused Adam, foreach Polyak) computes what the plain formula does."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+import torch as th
+from stable_baselines3.common.utils import polyak_update
+from torch import nn
+
+import sb3_bnaf  # noqa: F401
+from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF
+
+
+def tanh_box(nu, low, high):
+    return low + (1 + th.tanh(nu)) * (high - low) / 2
+
+
+class PlainQ(nn.Module):
+    """The straightforward Q of a NAF-family policy: separate nn.Sequential networks, explicit L L^T."""
+
+    def __init__(self, policy):
+        super().__init__()
+        self.nets = nn.ModuleList(policy.q_net.mlp.unstack())
+        self.policy = policy
+        self.low, self.high = th.as_tensor(policy.action_space.low), th.as_tensor(policy.action_space.high)
+        self.m = policy.action_space.shape[0]
+
+    def value(self, obs):
+        return self.nets[0](obs)[:, 0]
+
+    def forward(self, obs, actions):
+        m, policy = self.m, self.policy
+        value = self.nets[0](obs)[:, 0]
+        if policy.precision_from == "network":
+            raw = self.nets[-1](obs)
+            lower = th.zeros(len(obs), m, m)
+            rows, cols = np.tril_indices(m)
+            for j, (a, b) in enumerate(zip(rows, cols)):
+                lower[:, a, b] = th.exp(raw[:, j]) if a == b else raw[:, j]
+            precision = th.einsum("bij,bkj->bik", lower, lower)
+        else:
+            precision = th.as_tensor(policy.problem.r(obs[:, 0], obs[:, 1:].double()), dtype=th.float32) * policy.dt
+        raw_centre = self.nets[1](obs)
+        if policy.bounded:
+            centre, greedy = raw_centre, tanh_box(raw_centre, self.low, self.high)
+        else:
+            centre = greedy = tanh_box(raw_centre, self.low, self.high)
+        d, e = actions - centre, greedy - centre
+        return value - th.einsum("bi,bij,bj->b", d, precision, d) + th.einsum("bi,bij,bj->b", e, precision, e)
+
+
+def batch(env_id, n=64, seed=0):
+    gen = th.Generator().manual_seed(seed)
+    obs_dim = {"sb3_bnaf/VanDerPol-v0": 3, "sb3_bnaf/TargetProblem-v0": 7}[env_id]
+    m = {"sb3_bnaf/VanDerPol-v0": 1, "sb3_bnaf/TargetProblem-v0": 2}[env_id]
+    return th.randn(n, obs_dim, generator=gen), th.rand(n, m, generator=gen) * 2 - 1
+
+
+@pytest.mark.parametrize("algo", [NAF, BNAF, RBBNAF])
+@pytest.mark.parametrize("env_id", ["sb3_bnaf/VanDerPol-v0", "sb3_bnaf/TargetProblem-v0"])
+def test_same_q_values_and_gradients(algo, env_id):
+    model = algo("MlpPolicy", env_id, seed=0, policy_kwargs=dict(net_arch=[32, 16]))
+    plain = PlainQ(model.policy)
+    obs, actions = batch(env_id)
+    fast_q = model.policy.q_values(obs, actions)
+    plain_q = plain(obs, actions)
+    th.testing.assert_close(fast_q, plain_q, rtol=1e-5, atol=1e-6)
+    fast_q.square().mean().backward()
+    plain_q.square().mean().backward()
+    mlp = model.q_net.mlp
+    for i, net in enumerate(plain.nets):
+        linears = [layer for layer in net if isinstance(layer, nn.Linear)]
+        for j, linear in enumerate(linears):
+            cols = linear.weight.shape[0]
+            th.testing.assert_close(mlp.weights[j].grad[i, :, :cols], linear.weight.grad.T, rtol=1e-4, atol=1e-7)
+            th.testing.assert_close(mlp.biases[j].grad[i, 0, :cols], linear.bias.grad, rtol=1e-4, atol=1e-7)
+
+
+@pytest.mark.parametrize("algo", [BNAF, GBBNAF])
+def test_same_first_updates_as_the_plain_training_step(algo):
+    """Three updates of train() (fused Adam, foreach Polyak) against plain Adam and SB3's polyak_update."""
+    model = algo(
+        "MlpPolicy", "sb3_bnaf/VanDerPol-v0", seed=0, batch_size=32, learning_starts=32, policy_kwargs=dict(net_arch=[32, 16])
+    )
+    model.learn(40)  # fills the buffer; a few updates happen, which is fine: we start from here
+    reference = copy.deepcopy(model.policy)
+    reference_target = copy.deepcopy(model.policy.q_net_target)
+    optimizer = th.optim.Adam(reference.q_net.parameters(), lr=model.learning_rate)  # per-tensor loop
+    # A deep copy: state_dict() hands out the live moment tensors.
+    optimizer.load_state_dict(copy.deepcopy(model.policy.optimizer.state_dict()))
+    batches = []
+    sample = model.replay_buffer.sample
+
+    def recording_sample(*args, **kwargs):
+        batches.append(sample(*args, **kwargs))
+        return batches[-1]
+
+    model.replay_buffer.sample = recording_sample
+    model.train(gradient_steps=3, batch_size=32)
+    head = reference.head
+    for data in batches:
+        with th.no_grad():
+            targets = data.rewards[:, 0] + (1 - data.dones[:, 0]) * model.gamma * reference_target.value(
+                data.next_observations
+            )
+        q = head.q_values(head.unscale_actions(data.actions), reference.q_net(data.observations))
+        loss = ((q - targets) ** 2).mean()
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+        polyak_update(reference.q_net.parameters(), reference_target.parameters(), model.tau)
+    for fast, plain in zip(model.policy.q_net.parameters(), reference.q_net.parameters()):
+        th.testing.assert_close(fast, plain, rtol=1e-5, atol=1e-6)
+    for fast, plain in zip(model.policy.q_net_target.parameters(), reference_target.parameters()):
+        th.testing.assert_close(fast, plain, rtol=1e-5, atol=1e-6)
