@@ -24,6 +24,8 @@ from __future__ import annotations
 import contextlib
 import importlib.resources
 import math
+import random
+import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -52,6 +54,7 @@ __all__ = [
     "episode_length",
     "hyperparams_file",
     "hyperparams_folder",
+    "initialise_rdb_storage",
     "optimal_value",
     "register",
     "sample_bnaf_params",
@@ -303,6 +306,13 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
         length = episode_length(env)
         return None if not length else max(1, self.n_timesteps // length)
 
+    # ------------------------------------------------------------------------- optimisation
+    def hyperparameters_optimization(self) -> None:
+        """The Zoo's optimisation, after making sure an RDB storage's schema exists (:func:`initialise_rdb_storage`)."""
+        if self.storage is not None and not self.storage.endswith(".log"):
+            initialise_rdb_storage(self.storage)
+        super().hyperparameters_optimization()
+
     # ---------------------------------------------------------------------------- callbacks
     def create_callbacks(self) -> None:
         """The Zoo's callbacks, with its evaluation callback replaced by one that also logs the gap."""
@@ -325,6 +335,26 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
                     deterministic=callback.deterministic,
                     verbose=callback.verbose,
                 )
+
+
+def initialise_rdb_storage(url: str, attempts: int = 20) -> None:
+    """Create the Optuna tables of an RDB storage (SQLite, PostgreSQL, ...), retrying on a race.
+
+    Workers started together on a fresh database all try to create its schema at once; all but
+    one fail (SQLite: "table already exists", a duplicate alembic version). After one has made
+    it, opening the storage is read-only, so a failed worker just waits a moment and tries again.
+    The Zoo then opens the storage itself, as usual.
+    """
+    from sqlalchemy.exc import SQLAlchemyError
+
+    for attempt in range(attempts):
+        try:
+            optuna.storages.RDBStorage(url)
+            return
+        except SQLAlchemyError:
+            if attempt == attempts - 1:
+                raise
+            time.sleep(0.1 + 0.4 * random.random())
 
 
 # ======================================================================================= samplers

@@ -1,0 +1,359 @@
+"""The paper's experiment (section 5.4, Figure 1): five algorithms x four problems x seeds, resumable.
+
+    python -m sb3_bnaf.benchmark [--workers 2] [--algos naf,ddpg] [--envs sb3_bnaf/VanDerPol-v0]
+                                 [--seeds 0,1] [--episodes 1000] [--eval-every 20]
+    python -m sb3_bnaf.benchmark report      # figures and RESULTS.md from the CSV
+
+Each run (algorithm, problem, seed) is built by the RL Zoo's experiment manager from the
+project's ``hyperparams/<algo>.yml`` (the same code path as ``python -m sb3_bnaf.train``) and
+trained by SB3's ``learn``. Every ``--eval-every`` episodes (and before training) the greedy policy
+plays one deterministic episode; the problems are deterministic, so one episode is its exact
+return. Each evaluation is appended to ``benchmarks/results/paper.csv``
+(``algo,env,seed,episode,greedy_return``) right after the run's checkpoint (model, replay buffer and
+noise state) is written, so an interrupted benchmark loses at most the episodes since the last
+checkpoint of each run in progress; a rerun skips finished runs and resumes the others.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import csv
+import fcntl
+import itertools
+import json
+import multiprocessing
+import os
+from collections.abc import Iterator
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+PAPER_ENVS = ("sb3_bnaf/VanDerPol-v0", "sb3_bnaf/Pendulum-v0", "sb3_bnaf/DubinsCar-v0", "sb3_bnaf/TargetProblem-v0")
+PAPER_ALGOS = ("naf", "bnaf", "rb_bnaf", "gb_bnaf", "ddpg")
+CSV_FIELDS = ("algo", "env", "seed", "episode", "greedy_return")
+DEFAULT_CSV = Path("benchmarks/results/paper.csv")
+DEFAULT_RUNS = Path("benchmarks/runs")
+#: The authors' reported returns at episode 1000 (NOTES.md: their README figure, 10 seeds).
+AUTHORS_RESULTS: dict[str, dict[str, float]] = {
+    "sb3_bnaf/VanDerPol-v0": {"naf": -1.65, "bnaf": -0.30, "rb_bnaf": -0.20, "gb_bnaf": -0.57, "ddpg": -0.80},
+    "sb3_bnaf/Pendulum-v0": {"naf": -1.70, "bnaf": -1.90, "rb_bnaf": -0.50, "gb_bnaf": -1.50, "ddpg": -0.30},
+    "sb3_bnaf/DubinsCar-v0": {"naf": -6.8, "bnaf": -4.4, "rb_bnaf": -0.7, "gb_bnaf": -2.0, "ddpg": -2.6},
+    "sb3_bnaf/TargetProblem-v0": {"naf": -140.0, "bnaf": -43.0, "rb_bnaf": -7.0, "gb_bnaf": -5.0, "ddpg": -77.0},
+}
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One training run of the benchmark."""
+
+    algo: str
+    env_id: str
+    seed: int
+    episodes: int
+    eval_every: int
+
+    @property
+    def name(self) -> str:
+        return f"{self.algo}/{self.env_id.replace('/', '-')}_seed{self.seed}"
+
+
+# ================================================================================== the CSV
+@contextlib.contextmanager
+def _locked(path: Path) -> Iterator[None]:
+    """An exclusive lock beside ``path``, so that parallel workers append whole rows."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path.with_suffix(path.suffix + ".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+def read_rows(csv_path: Path) -> list[dict[str, Any]]:
+    """The CSV's rows with typed values (an absent file has none)."""
+    if not csv_path.exists():
+        return []
+    with open(csv_path, newline="") as f:
+        return [
+            dict(
+                algo=r["algo"],
+                env=r["env"],
+                seed=int(r["seed"]),
+                episode=int(r["episode"]),
+                greedy_return=float(r["greedy_return"]),
+            )
+            for r in csv.DictReader(f)
+        ]
+
+
+def append_row(csv_path: Path, row: dict[str, Any]) -> None:
+    """Append one evaluation, unless the CSV already holds it (a resumed run re-reaching a checkpoint)."""
+    with _locked(csv_path):
+        key = (row["algo"], row["env"], int(row["seed"]), int(row["episode"]))
+        if any((r["algo"], r["env"], r["seed"], r["episode"]) == key for r in read_rows(csv_path)):
+            return
+        new = not csv_path.exists() or csv_path.stat().st_size == 0
+        with open(csv_path, "a", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=CSV_FIELDS)
+            if new:
+                writer.writeheader()
+            writer.writerow({**row, "greedy_return": f"{row['greedy_return']:.6f}"})
+            f.flush()
+            os.fsync(f.fileno())
+
+
+# ============================================================================== one run
+def greedy_return(model: Any, env_id: str) -> float:
+    """The return of one deterministic greedy episode (exact: the problems are deterministic)."""
+    env = gym.make(env_id)
+    obs, _ = env.reset()
+    total, done = 0.0, False
+    while not done:
+        action, _ = model.predict(obs, deterministic=True)
+        obs, reward, terminated, truncated, _ = env.step(action)
+        total += float(reward)
+        done = terminated or truncated
+    return total
+
+
+def _build_model(spec: RunSpec, run_dir: Path) -> Any:
+    """The model exactly as ``python -m sb3_bnaf.train`` builds it (the Zoo's experiment manager)."""
+    from sb3_bnaf.zoo import ExperimentManager, episode_length, register
+
+    register()
+    steps = spec.episodes * episode_length(gym.make(spec.env_id))
+    args = argparse.Namespace(algo=spec.algo, env=spec.env_id, seed=spec.seed, n_timesteps=steps, benchmark=True)
+    manager = ExperimentManager(
+        args,
+        spec.algo,
+        spec.env_id,
+        str(run_dir / "zoo"),
+        n_timesteps=steps,
+        eval_freq=-1,
+        seed=spec.seed,
+        verbose=0,
+        device="cpu",
+    )
+    model, _ = manager.setup_experiment()
+    return model, steps
+
+
+def run(spec: RunSpec, csv_path: Path, runs_root: Path, progress: Any = None) -> str:
+    """Train one run to its end, resuming from its checkpoint; returns its name."""
+    import torch as th
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    from sb3_bnaf.zoo import ALGO_CLASSES
+
+    th.set_num_threads(1)  # small networks: more threads only contend (several workers run at once)
+    run_dir = runs_root / spec.name
+    run_dir.mkdir(parents=True, exist_ok=True)
+    meta_path = run_dir / "checkpoint.json"
+    meta = json.loads(meta_path.read_text()) if meta_path.exists() else None
+    if meta is not None and meta["episode"] >= spec.episodes:
+        return spec.name
+    model, total_steps = _build_model(spec, run_dir)
+    if meta is not None:
+        import stable_baselines3 as sb3
+
+        algo_class = ALGO_CLASSES.get(spec.algo) or getattr(sb3, spec.algo.upper())
+        model = algo_class.load(run_dir / "model.zip", env=model.get_env(), device="cpu")
+        model.load_replay_buffer(run_dir / "replay_buffer.pkl")
+        # The row of the last checkpoint may have been lost by a stop just after the checkpoint.
+        append_row(csv_path, meta["row"])
+    episode = 0 if meta is None else meta["episode"]
+    if meta is None:
+        append_row(
+            csv_path,
+            dict(algo=spec.algo, env=spec.env_id, seed=spec.seed, episode=0, greedy_return=greedy_return(model, spec.env_id)),
+        )
+
+    class GreedyEvaluation(BaseCallback):
+        """Every ``eval_every`` episodes: greedy return, checkpoint, then the CSV row."""
+
+        def _on_step(self) -> bool:
+            nonlocal episode
+            for done in self.locals["dones"]:
+                if not done:
+                    continue
+                episode += 1
+                if progress is not None:
+                    progress.put(1)
+                if episode % spec.eval_every == 0 or episode == spec.episodes:
+                    row = dict(
+                        algo=spec.algo,
+                        env=spec.env_id,
+                        seed=spec.seed,
+                        episode=episode,
+                        greedy_return=greedy_return(self.model, spec.env_id),
+                    )
+                    self.model.save(run_dir / "model.tmp.zip")
+                    self.model.save_replay_buffer(run_dir / "replay_buffer.tmp.pkl")
+                    os.replace(run_dir / "model.tmp.zip", run_dir / "model.zip")
+                    os.replace(run_dir / "replay_buffer.tmp.pkl", run_dir / "replay_buffer.pkl")
+                    meta_tmp = run_dir / "checkpoint.tmp.json"
+                    meta_tmp.write_text(json.dumps(dict(episode=episode, num_timesteps=self.model.num_timesteps, row=row)))
+                    os.replace(meta_tmp, meta_path)
+                    append_row(csv_path, row)
+            return episode < spec.episodes
+
+    remaining = total_steps - (0 if meta is None else int(meta["num_timesteps"]))
+    model.learn(remaining, callback=GreedyEvaluation(), reset_num_timesteps=meta is None)
+    return spec.name
+
+
+def _worker(spec: RunSpec, csv_path: str, runs_root: str, progress: Any) -> str:
+    return run(spec, Path(csv_path), Path(runs_root), progress)
+
+
+def done_episodes(spec: RunSpec, runs_root: Path) -> int:
+    meta_path = runs_root / spec.name / "checkpoint.json"
+    return json.loads(meta_path.read_text())["episode"] if meta_path.exists() else 0
+
+
+def run_all(specs: list[RunSpec], workers: int, csv_path: Path, runs_root: Path) -> None:
+    """Run the specs in ``workers`` processes, with a progress bar over all their episodes."""
+    from tqdm import tqdm
+
+    todo = [s for s in specs if done_episodes(s, runs_root) < s.episodes]
+    total = sum(s.episodes for s in specs)
+    start = sum(min(done_episodes(s, runs_root), s.episodes) for s in specs)
+    print(f"{len(specs)} runs, {len(specs) - len(todo)} finished; {len(todo)} to run with {workers} worker(s)")
+    context = multiprocessing.get_context("spawn")
+    with context.Manager() as manager, tqdm(total=total, initial=start, unit="episode") as bar:
+        progress = manager.Queue()
+        with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+            futures = {pool.submit(_worker, s, str(csv_path), str(runs_root), progress): s for s in todo}
+            pending = set(futures)
+            while pending:
+                while not progress.empty():
+                    bar.update(progress.get())
+                finished = {f for f in pending if f.done()}
+                for future in finished:
+                    bar.write(f"finished {future.result()}")
+                pending -= finished
+                with contextlib.suppress(Exception):
+                    bar.update(progress.get(timeout=1.0))
+
+
+# ================================================================================ report
+def final_returns(rows: list[dict[str, Any]]) -> dict[tuple[str, str], tuple[int, list[float]]]:
+    """Per (env, algo): the last episode reached by all seeds and the seeds' greedy returns there."""
+    by_run: dict[tuple[str, str, int], dict[int, float]] = {}
+    for r in rows:
+        by_run.setdefault((r["env"], r["algo"], r["seed"]), {})[r["episode"]] = r["greedy_return"]
+    out: dict[tuple[str, str], tuple[int, list[float]]] = {}
+    for (env, algo), group in itertools.groupby(sorted(by_run), key=lambda k: k[:2]):
+        runs = [by_run[k] for k in group]
+        last = min(max(r) for r in runs)
+        out[env, algo] = (last, [r[max(e for e in r if e <= last)] for r in runs])
+    return out
+
+
+def report(csv_path: Path = DEFAULT_CSV, out_dir: Path = Path("docs/benchmark")) -> str:
+    """Figure-1-style plots per problem and ``RESULTS.md`` from the CSV; returns the markdown table."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from sb3_bnaf.optimal import reference_value
+
+    rows = read_rows(csv_path)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    finals = final_returns(rows)
+    colors = dict(naf="tab:gray", bnaf="tab:blue", rb_bnaf="tab:green", gb_bnaf="tab:red", ddpg="tab:orange")
+    lines = [
+        "# The paper's experiment: greedy return at the last evaluated episode",
+        "",
+        f"Made by `python -m sb3_bnaf.benchmark report` from `{csv_path}`; median and [min, max] over the seeds "
+        "run so far, the gap to the optimal value J* (`sb3_bnaf.optimal.reference_value`), and the authors' "
+        "reported value at episode 1000 (their problems differ slightly: compare the gaps). "
+        "Episodes < 1000 mean the runs are unfinished.",
+        "",
+        "| problem | J* | algorithm | episode | seeds | median return | [min, max] | median gap | authors |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for env_id in PAPER_ENVS:
+        optimum = reference_value(env_id)
+        env_rows = [r for r in rows if r["env"] == env_id]
+        if env_rows:
+            fig, ax = plt.subplots(figsize=(7, 4.2))
+        for algo in PAPER_ALGOS:
+            algo_rows = [r for r in env_rows if r["algo"] == algo]
+            if not algo_rows:
+                continue
+            seeds = sorted({r["seed"] for r in algo_rows})
+            episodes = sorted({r["episode"] for r in algo_rows})
+            table = np.full((len(seeds), len(episodes)), np.nan)
+            for r in algo_rows:
+                table[seeds.index(r["seed"]), episodes.index(r["episode"])] = r["greedy_return"]
+            complete = ~np.isnan(table).any(axis=0)
+            xs, ys = np.array(episodes)[complete], table[:, complete]
+            ax.plot(xs, np.median(ys, axis=0), color=colors[algo], label=f"{algo} ({len(seeds)} seeds)")
+            ax.fill_between(xs, ys.min(axis=0), ys.max(axis=0), color=colors[algo], alpha=0.15, linewidth=0)
+            last, values = finals[env_id, algo]
+            median = float(np.median(values))
+            authors = AUTHORS_RESULTS[env_id][algo]
+            lines.append(
+                f"| {env_id} | {optimum:.4f} | {algo} | {last} | {len(values)} | {median:.4f} | "
+                f"[{min(values):.4f}, {max(values):.4f}] | {optimum - median:.4f} | {authors:g} |"
+            )
+        if env_rows:
+            ax.axhline(optimum, color="black", linestyle="--", linewidth=1, label=f"J* = {optimum:.4f}")
+            low = min(optimum - 1.0, np.percentile([r["greedy_return"] for r in env_rows], 5))
+            ax.set_ylim(low, optimum + 0.1 * (optimum - low) + 1e-3)
+            ax.set_xlabel("episode")
+            ax.set_ylabel("greedy return")
+            ax.set_title(f"{env_id}: median and min-max over seeds")
+            ax.legend(fontsize=8, loc="lower right")
+            ax.grid(alpha=0.3)
+            fig.tight_layout()
+            fig.savefig(out_dir / f"{env_id.split('/')[-1]}.png", dpi=110)
+            plt.close(fig)
+    text = "\n".join(lines) + "\n"
+    (out_dir / "RESULTS.md").write_text(text)
+    return text
+
+
+# =================================================================================== CLI
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("command", nargs="?", default="run", choices=("run", "report"))
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--algos", default=",".join(PAPER_ALGOS))
+    parser.add_argument("--envs", default=",".join(PAPER_ENVS))
+    parser.add_argument("--seeds", default="0,1,2,3,4")
+    parser.add_argument("--episodes", type=int, default=1000)
+    parser.add_argument("--eval-every", type=int, default=20)
+    parser.add_argument("--csv", type=Path, default=DEFAULT_CSV)
+    parser.add_argument("--runs-dir", type=Path, default=DEFAULT_RUNS)
+    parser.add_argument("--out-dir", type=Path, default=Path("docs/benchmark"))
+    args = parser.parse_args(argv)
+    if args.command == "report":
+        print(report(args.csv, args.out_dir))
+        return
+    algos, envs = args.algos.split(","), args.envs.split(",")
+    for algo in algos:
+        if algo not in PAPER_ALGOS:
+            parser.error(f"--algos: unknown algorithm {algo!r}; choose from {', '.join(PAPER_ALGOS)}")
+    for env_id in envs:
+        if env_id not in PAPER_ENVS:
+            parser.error(f"--envs: unknown environment {env_id!r}; choose from {', '.join(PAPER_ENVS)}")
+    if args.workers < 1 or args.episodes < 1 or args.eval_every < 1:
+        parser.error("--workers, --episodes and --eval-every must be >= 1")
+    seeds = [int(s) for s in args.seeds.split(",")]
+    # Seed-major order: a partial benchmark has every (algorithm, problem) pair at the lower seeds.
+    specs = [RunSpec(a, e, s, args.episodes, args.eval_every) for s in seeds for e in envs for a in algos]
+    run_all(specs, args.workers, args.csv, args.runs_dir)
+    print(report(args.csv, args.out_dir))
+
+
+if __name__ == "__main__":
+    main()
