@@ -33,6 +33,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from sb3_bnaf.common.evaluation import greedy_return
+
 PAPER_ENVS = ("sb3_bnaf/VanDerPol-v0", "sb3_bnaf/Pendulum-v0", "sb3_bnaf/DubinsCar-v0", "sb3_bnaf/TargetProblem-v0")
 PAPER_ALGOS = ("naf", "bnaf", "rb_bnaf", "gb_bnaf", "ddpg")
 CSV_FIELDS = ("algo", "env", "seed", "episode", "greedy_return")
@@ -109,19 +111,6 @@ def append_row(csv_path: Path, row: dict[str, Any]) -> None:
 
 
 # ============================================================================== one run
-def greedy_return(model: Any, env_id: str) -> float:
-    """The return of one deterministic greedy episode (exact: the problems are deterministic)."""
-    env = gym.make(env_id)
-    obs, _ = env.reset()
-    total, done = 0.0, False
-    while not done:
-        action, _ = model.predict(obs, deterministic=True)
-        obs, reward, terminated, truncated, _ = env.step(action)
-        total += float(reward)
-        done = terminated or truncated
-    return total
-
-
 def _build_model(spec: RunSpec, run_dir: Path) -> Any:
     """The model exactly as ``python -m sb3_bnaf.train`` builds it (the Zoo's experiment manager)."""
     from sb3_bnaf.zoo import ExperimentManager, episode_length, register

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
@@ -11,9 +10,10 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-import sb3_bnaf  # noqa: F401  (registers the environments)
+import sb3_bnaf
 from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF, DecayingOrnsteinUhlenbeckNoise
 from sb3_bnaf.bnaf.policies import BNAFPolicy
+from sb3_bnaf.common.evaluation import greedy_return
 from sb3_bnaf.gb_bnaf.policies import GBBNAFPolicy
 from sb3_bnaf.naf.policies import NAFPolicy
 from sb3_bnaf.rb_bnaf.policies import RBBNAFPolicy
@@ -27,17 +27,6 @@ def small_model(algo, env=VDP, **kwargs):
     kwargs.setdefault("policy_kwargs", dict(SMALL))
     kwargs.setdefault("batch_size", 32)
     return algo("MlpPolicy", env, **kwargs)
-
-
-def greedy_return(model, env_id=VDP, **env_kwargs):
-    env = gym.make(env_id, **env_kwargs)
-    obs, _ = env.reset()
-    total, done = 0.0, False
-    while not done:
-        action, _ = model.predict(obs, deterministic=True)
-        obs, reward, done, _, _ = env.step(action)
-        total += reward
-    return total
 
 
 def test_policy_aliases_and_defaults():
@@ -136,7 +125,7 @@ def test_seeding_reproduces_a_short_run_exactly(algo):
     def run():
         model = small_model(algo, seed=7, action_noise=DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=3))
         model.learn(250)
-        return [p.detach().clone() for p in model.policy.parameters()], greedy_return(model)
+        return [p.detach().clone() for p in model.policy.parameters()], greedy_return(model, VDP)
 
     (params_a, return_a), (params_b, return_b) = run(), run()
     assert return_a == return_b

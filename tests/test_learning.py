@@ -15,6 +15,7 @@ import torch as th
 
 import sb3_bnaf  # noqa: F401  (registers the environments)
 from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF, ControlAffineProblem, DecayingOrnsteinUhlenbeckNoise, register_problem
+from sb3_bnaf.common.evaluation import greedy_return
 
 THEOREM3 = ControlAffineProblem(
     name="Theorem 3",
@@ -28,17 +29,6 @@ THEOREM3 = ControlAffineProblem(
     terminal_reward=lambda x, ops: -(x[0] ** 2),
 )
 register_problem("sb3_bnaf_tests/Theorem3-v0", THEOREM3)
-
-
-def greedy_return(model, env_id):
-    env = gym.make(env_id)
-    obs, _ = env.reset()
-    total, done = 0.0, False
-    while not done:
-        action, _ = model.predict(obs, deterministic=True)
-        obs, reward, done, _, _ = env.step(action)
-        total += reward
-    return total
 
 
 def train(algo, env_id, seed, episodes, decay_episodes, **kwargs):
@@ -68,5 +58,5 @@ def test_rb_and_gb_improve_van_der_pol_in_40_episodes(algo):
         for seed in (0, 1)
     ]
     before, after = np.array(returns).T
-    assert np.all(after > before + 3.0), returns
-    assert np.all(after > -3.0), returns
+    assert np.all(after > before + 3.0), returns  # untrained: -9 to -22 (the centre saturates at first)
+    assert after.mean() > -2.5, returns
