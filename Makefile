@@ -17,7 +17,7 @@ $(VENV)/.installed: setup.cfg pyproject.toml
 	touch $@
 
 lint: install
-	$(PY) -m ruff check sb3_bnaf tests benchmarks
+	$(PY) -m ruff check sb3_bnaf tests benchmarks examples
 
 test: lint
 	$(PY) -m pytest -q

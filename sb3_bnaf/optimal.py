@@ -851,7 +851,7 @@ def solve(
             descriptions.append(stage_descriptions[0])
         else:
             grids = ", ".join(f"{points}^{disc.n}" for points in resolutions)
-            descriptions.append(f"DP on {grids} grids ({levels ** disc.m} controls, each box fitted), greedy rollouts")
+            descriptions.append(f"DP on {grids} grids ({levels**disc.m} controls, each box fitted), greedy rollouts")
     if method in ("multistart", "both"):
         starts, returns = _multistart_stage(disc, num_starts, rng, verbose)
         chosen = _distinct_best(starts, returns, num_refine, (disc.high - disc.low) / 2)

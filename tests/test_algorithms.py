@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
@@ -164,9 +165,54 @@ def test_sb3_noises_and_callbacks_and_logger():
     assert logged["train/precision_eig_min"] > 0
 
 
-def test_devices():
-    assert small_model(NAF, device="cpu").device.type == "cpu"
-    assert small_model(NAF, device="auto").device.type in ("cpu", "cuda")
+@pytest.mark.parametrize(
+    "device", ["cpu", pytest.param("cuda", marks=pytest.mark.skipif(not th.cuda.is_available(), reason="no GPU"))]
+)
+def test_devices(device):
+    for algo in ALGOS:
+        model = small_model(algo, device=device, learning_starts=32)
+        model.learn(64)
+        assert all(p.device.type == device for p in model.policy.parameters())
+        assert model.predict(np.zeros(3, dtype=np.float32), deterministic=True)[0].shape == (1,)
+
+
+def test_float64_observations_are_cast_like_sb3_does():
+    env = gym.make(VDP)
+    space = gym.spaces.Box(-np.inf, np.inf, shape=(3,), dtype=np.float64)
+    env = gym.wrappers.TransformObservation(env, lambda obs: obs.astype(np.float64), observation_space=space)
+    model = small_model(BNAF, env, learning_starts=32)
+    model.learn(64)
+
+
+def test_user_problem_in_subprocesses():
+    """A problem made of lambdas reaches SubprocVecEnv workers and comes back (RB-BNAF reads it)."""
+    from sb3_bnaf import ControlAffineProblem, ControlProblemEnv
+
+    problem = ControlAffineProblem(
+        name="double integrator",
+        horizon=2.0,
+        low=[-1.0],
+        high=[1.0],
+        initial_state=[1.0, 0.0],
+        drift=lambda t, x, ops: ops.stack([x[1], 0.0]),
+        control_matrix=lambda t, x, ops: ops.matrix([[0.0], [1.0]]),
+        control_cost=0.1,
+        terminal_reward=lambda x, ops: -(x[0] ** 2) - x[1] ** 2,
+    )
+    env = SubprocVecEnv([lambda: ControlProblemEnv(problem)] * 2)
+    model = small_model(RBBNAF, env, learning_starts=32)
+    model.learn(80)
+    assert model.policy.problem.name == "double integrator" and model.policy.dt == pytest.approx(0.1)
+    env.close()
+
+
+def test_rb_and_gb_refuse_normalised_observations():
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    for algo in (RBBNAF, GBBNAF):
+        with pytest.raises(ValueError, match="normalise"):
+            small_model(algo, VecNormalize(make_vec_env(VDP)))
+    small_model(BNAF, VecNormalize(make_vec_env(VDP)))  # BNAF does not read the problem
 
 
 def test_nan_loss_is_an_error_not_silent():

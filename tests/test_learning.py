@@ -31,8 +31,16 @@ THEOREM3 = ControlAffineProblem(
 register_problem("sb3_bnaf_tests/Theorem3-v0", THEOREM3)
 
 
+@pytest.fixture(autouse=True)
+def one_thread():
+    """Small networks: one thread is as fast and steadier on a busy machine (restored afterwards)."""
+    threads = th.get_num_threads()
+    th.set_num_threads(1)
+    yield
+    th.set_num_threads(threads)
+
+
 def train(algo, env_id, seed, episodes, decay_episodes, **kwargs):
-    th.set_num_threads(1)  # small networks: one thread is as fast and the run is reproducible
     k = gym.make(env_id).unwrapped.num_steps
     noise = DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=decay_episodes)
     model = algo("MlpPolicy", env_id, action_noise=noise, seed=seed, policy_kwargs=dict(net_arch=[64, 64]), **kwargs)

@@ -69,10 +69,14 @@ def test_theorem1_residual_is_small_multiple_of_dt_and_shrinks():
     assert all(later < 0.6 * earlier for earlier, later in itertools.pairwise(ratios))
 
 
-def test_theorem1_greedy_value_is_exact_with_clip():
-    obs = th.tensor([[0.3, 0.4], [0.9, -0.2]], dtype=th.float64)
-    _, q_greedy = theorem1_q(obs, th.zeros(2, 1, dtype=th.float64), 0.1)
-    th.testing.assert_close(q_greedy, optimal_value(obs))
+def test_theorem1_q_is_maximised_at_the_lq_control():
+    """max_u Q(t, x, u) over a fine grid of U is V*(t, x), reached at u* = -x / (1 + T - t)."""
+    grid = th.linspace(-1, 1, 2001, dtype=th.float64).unsqueeze(-1)
+    for t, x in ((0.3, 0.4), (0.9, -0.2), (0.0, 1.5)):
+        obs = th.tensor([[t, x]], dtype=th.float64).expand(len(grid), 2)
+        q, _ = theorem1_q(obs, grid, 0.1)
+        assert abs(q.max().item() - optimal_value(obs[:1]).item()) < 1e-6 * 0.1
+        assert abs(grid[q.argmax(), 0].item() - (-x / (1 + HORIZON - t))) <= 1e-3
 
 
 def best_fit_residual(bounded: bool, k: int) -> float:

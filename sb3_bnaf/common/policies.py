@@ -10,6 +10,7 @@ import numpy as np
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.preprocessing import is_image_space, preprocess_obs
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, FlattenExtractor
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
@@ -48,6 +49,8 @@ class QuadraticQNetwork(nn.Module):
 
     def __init__(
         self,
+        observation_space: spaces.Space,
+        normalize_images: bool,
         features_extractor: BaseFeaturesExtractor,
         head: QuadraticHead,
         centre_source: nn.Module,
@@ -57,6 +60,8 @@ class QuadraticQNetwork(nn.Module):
     ) -> None:
         super().__init__()
         self.features_extractor = features_extractor
+        self.observation_space = observation_space
+        self.normalize_images = normalize_images
         self.head = head
         self.centre_source = centre_source
         self.precision_source = precision_source
@@ -70,16 +75,25 @@ class QuadraticQNetwork(nn.Module):
             output_dims.append(precision_source.num_outputs)
         self.mlp = StackedMLP(features_extractor.features_dim, net_arch, output_dims, activation_fn)
 
+    def features(self, obs: th.Tensor) -> th.Tensor:
+        """SB3's preprocessing (float cast for Box, one-hot for discrete) and the features extractor."""
+        dtype = self.mlp.weights[0].dtype
+        if isinstance(self.observation_space, spaces.Box) and not is_image_space(self.observation_space):
+            # What preprocess_obs does for a Box (a float cast), but to the networks' dtype: a
+            # float64 network (e.g. for gradient checks) must not see float32-rounded inputs.
+            return self.features_extractor(obs.to(dtype))
+        return self.features_extractor(preprocess_obs(obs, self.observation_space, self.normalize_images).to(dtype))
+
     def value(self, obs: th.Tensor) -> th.Tensor:
         """V(s), shape (B,): only network 0 is evaluated (the Bellman target needs nothing else)."""
-        return self.mlp(self.features_extractor(obs), nets=slice(0, 1))[0, :, 0]
+        return self.mlp(self.features(obs), nets=slice(0, 1))[0, :, 0]
 
     def greedy(self, obs: th.Tensor) -> th.Tensor:
         """mu(s), shape (B, m); a centre network alone gives it (V and L are not evaluated)."""
         if self._centre_index is None:
             return self(obs).greedy
         i = self._centre_index
-        raw_centre = self.mlp(self.features_extractor(obs), nets=slice(i, i + 1))[0, :, : self.centre_source.num_outputs]
+        raw_centre = self.mlp(self.features(obs), nets=slice(i, i + 1))[0, :, : self.centre_source.num_outputs]
         return self.head.centre_and_greedy(raw_centre)[1]
 
     def forward(self, obs: th.Tensor) -> QuadraticParts:
@@ -87,7 +101,7 @@ class QuadraticQNetwork(nn.Module):
         if self.centre_source.needs_value_gradient:
             # The centre differentiates V with respect to the observation.
             obs = obs.detach().requires_grad_(True)
-        out = self.mlp(self.features_extractor(obs))
+        out = self.mlp(self.features(obs))
         value = out[0, :, 0]
         raw_centre = None if self._centre_index is None else out[self._centre_index, :, : self.centre_source.num_outputs]
         raw_precision = (
@@ -220,7 +234,14 @@ class QuadraticPolicy(BasePolicy):
         precision = CholeskyPrecision(action_dim) if self.precision_from == "network" else ControlCostPrecision(model)
         centre = NetworkCentre(action_dim) if self.centre_from == "network" else GradientCentre(model, self.create_graph)
         return QuadraticQNetwork(
-            self.make_features_extractor(), head, centre, precision, self.net_arch, self.activation_fn
+            self.observation_space,
+            self.normalize_images,
+            self.make_features_extractor(),
+            head,
+            centre,
+            precision,
+            self.net_arch,
+            self.activation_fn,
         ).to(self.device)
 
     def _build(self, lr_schedule: Schedule) -> None:

@@ -22,6 +22,7 @@ the three parts come from:
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
@@ -159,7 +160,7 @@ class ControlModel(nn.Module):
         time_in_observation: bool = True,
     ) -> None:
         super().__init__()
-        if not (isinstance(dt, (int, float)) and np.isfinite(dt) and dt > 0):
+        if not (isinstance(dt, numbers.Real) and np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt (the environment step Δt_k) must be a number > 0, got {dt!r}")
         self.dt = float(dt)
         self.time_in_observation = time_in_observation

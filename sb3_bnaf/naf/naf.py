@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numbers
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -93,9 +94,9 @@ class NAF(OffPolicyAlgorithm):
     ) -> None:
         if not (isinstance(batch_size, (int, np.integer)) and batch_size >= 1):
             raise ValueError(f"batch_size must be an integer >= 1, got {batch_size!r}")
-        if not (isinstance(tau, (int, float)) and 0 < tau <= 1):
+        if not (isinstance(tau, numbers.Real) and 0 < tau <= 1):
             raise ValueError(f"tau must be in (0, 1], got {tau!r}")
-        if not (isinstance(gamma, (int, float)) and 0 <= gamma <= 1):
+        if not (isinstance(gamma, numbers.Real) and 0 <= gamma <= 1):
             raise ValueError(f"gamma must be in [0, 1], got {gamma!r}")
         if loss not in LOSSES:
             raise ValueError(f"loss must be one of {LOSSES}, got {loss!r}")
@@ -154,6 +155,12 @@ class NAF(OffPolicyAlgorithm):
         if self.env is None:
             return  # loading: the saved policy_kwargs already hold them
         self.policy_kwargs = dict(self.policy_kwargs)  # SB3 keeps the caller's dict: do not fill theirs in
+        reads_model = self.policy_class.precision_from == "control_cost" or self.policy_class.centre_from == "gradient"
+        if reads_model and self._vec_normalize_env is not None and self._vec_normalize_env.norm_obs:
+            raise ValueError(
+                f"{type(self).__name__} evaluates r(t, x), g(t, x) and grad_x V at the observation, which must be "
+                "the raw [t, x]: do not normalise observations (VecNormalize norm_obs / the Zoo's normalize)"
+            )
         if "problem" not in self.policy_kwargs and self.env.has_attr("problem"):
             self.policy_kwargs["problem"] = self.env.get_attr("problem", [0])[0]
         if "dt" not in self.policy_kwargs and self.env.has_attr("dt_k"):
@@ -211,7 +218,7 @@ class NAF(OffPolicyAlgorithm):
         total_timesteps: int,
         callback: MaybeCallback = None,
         log_interval: int = 4,
-        tb_log_name: str = "NAF",
+        tb_log_name: str | None = None,
         reset_num_timesteps: bool = True,
         progress_bar: bool = False,
     ) -> SelfNAF:
@@ -219,7 +226,7 @@ class NAF(OffPolicyAlgorithm):
             total_timesteps=total_timesteps,
             callback=callback,
             log_interval=log_interval,
-            tb_log_name=tb_log_name,
+            tb_log_name=type(self).__name__ if tb_log_name is None else tb_log_name,
             reset_num_timesteps=reset_num_timesteps,
             progress_bar=progress_bar,
         )

@@ -74,7 +74,7 @@ class ControlProblemEnv(gym.Env):
         self.substeps = int(substeps)
         self.num_steps = max(1, round(problem.horizon / float(dt)))
         self.dt_k = problem.horizon / self.num_steps
-        self.initial_state = x0
+        self.initial_state = x0.copy()  # the problem's z stays untouched whatever is done to this
         self.render_mode = render_mode
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(problem.n + 1,), dtype=np.float32)
         self.action_space = spaces.Box(problem.low.astype(np.float32), problem.high.astype(np.float32), dtype=np.float32)

@@ -104,16 +104,19 @@ class TorchOps:
         return x.unbind(-1)
 
     @staticmethod
-    def stack(parts: Sequence[Any]) -> th.Tensor:
-        ref = next((p for p in parts if isinstance(p, th.Tensor)), None)
+    def stack(parts: Sequence[Any], like: th.Tensor | None = None) -> th.Tensor:
+        ref = next((p for p in parts if isinstance(p, th.Tensor)), like)
         if ref is None:
             return th.tensor([float(p) for p in parts], dtype=th.get_default_dtype())
+        # Constants take the dtype and device of a tensor entry (of this row, or of ``like``).
         tensors = [p if isinstance(p, th.Tensor) else th.full_like(ref, float(p)) for p in parts]
         return th.stack(th.broadcast_tensors(*tensors), dim=-1)
 
     @classmethod
     def matrix(cls, rows: Sequence[Sequence[Any]]) -> th.Tensor:
-        return th.stack(th.broadcast_tensors(*[cls.stack(row) for row in rows]), dim=-2)
+        # A row of constants must land on the device of the rows that depend on the state.
+        like = next((p for row in rows for p in row if isinstance(p, th.Tensor)), None)
+        return th.stack(th.broadcast_tensors(*[cls.stack(row, like) for row in rows]), dim=-2)
 
     @staticmethod
     def scalar(value: Any, like: Any = None) -> th.Tensor:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
 from collections.abc import Callable, Sequence
@@ -114,6 +115,8 @@ class ControlAffineProblem:
             if labels is not None and len(labels) != size:
                 raise ValueError(f"{self.name}: {what} must have {size} entries, got {len(labels)}")
         self._validate_at(0.0, self.initial_state)
+        for array in (self.low, self.high, self.initial_state):
+            array.setflags(write=False)  # shared by every environment of the problem: read-only
 
     def __copy__(self) -> ControlAffineProblem:
         return self
@@ -134,7 +137,12 @@ class ControlAffineProblem:
         name = paper.PAPER_PROBLEM_NAMES.get(id(self))
         if name is not None:
             return paper.paper_problem, (name,)
-        return super().__reduce_ex__(protocol)
+        # Other problems travel by value through cloudpickle, so that their lambdas reach a
+        # SubprocVecEnv worker too; rebuilding them validates them again.
+        import cloudpickle
+
+        arguments = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.init}
+        return _rebuild_problem, (cloudpickle.dumps(arguments),)
 
     # ------------------------------------------------------------------ sizes
     @property
@@ -370,3 +378,10 @@ def _check_integrator(integrator: str, substeps: int) -> None:
         raise ValueError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
     if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
         raise ValueError(f"substeps must be an integer >= 1, got {substeps!r}")
+
+
+def _rebuild_problem(arguments: bytes) -> ControlAffineProblem:
+    """The unpickling of a problem that is not one of the paper's (see ``__reduce_ex__``)."""
+    import cloudpickle
+
+    return ControlAffineProblem(**cloudpickle.loads(arguments))
