@@ -1,0 +1,31 @@
+"""The paper benchmark: incremental CSV, resume from checkpoints, report."""
+
+from __future__ import annotations
+
+import csv
+
+from sb3_bnaf.benchmark import RunSpec, read_rows, report, run, run_all
+
+
+def test_runs_resume_and_report(tmp_path):
+    csv_path, runs = tmp_path / "paper.csv", tmp_path / "runs"
+    # A run of 2 episodes, then the same run extended to 4: it resumes from its checkpoint.
+    run(RunSpec("rb_bnaf", "sb3_bnaf/Pendulum-v0", 0, episodes=2, eval_every=2), csv_path, runs)
+    first = read_rows(csv_path)
+    assert [r["episode"] for r in first] == [0, 2]
+    run(RunSpec("rb_bnaf", "sb3_bnaf/Pendulum-v0", 0, episodes=4, eval_every=2), csv_path, runs)
+    rows = read_rows(csv_path)
+    assert [r["episode"] for r in rows] == [0, 2, 4] and rows[:2] == first
+    # A finished run is skipped: nothing is appended.
+    run(RunSpec("rb_bnaf", "sb3_bnaf/Pendulum-v0", 0, episodes=4, eval_every=2), csv_path, runs)
+    assert read_rows(csv_path) == rows
+    # The pool path (one worker process) with DDPG from the Zoo's path and the project's ddpg.yml.
+    run_all([RunSpec("ddpg", "sb3_bnaf/Pendulum-v0", 0, episodes=2, eval_every=2)], 1, csv_path, runs)
+    with open(csv_path) as f:
+        header = next(csv.reader(f))
+    assert header == ["algo", "env", "seed", "episode", "greedy_return"]
+    assert {(r["algo"], r["episode"]) for r in read_rows(csv_path)} >= {("ddpg", 0), ("ddpg", 2)}
+    text = report(csv_path, tmp_path / "docs")
+    assert "| sb3_bnaf/Pendulum-v0 |" in text and "rb_bnaf" in text and "ddpg" in text
+    assert (tmp_path / "docs" / "Pendulum-v0.png").stat().st_size > 10_000
+    assert (tmp_path / "docs" / "RESULTS.md").read_text() == text
