@@ -143,6 +143,12 @@ def run(spec: RunSpec, csv_path: Path, runs_root: Path, progress: Any = None) ->
     th.set_num_threads(1)  # small networks: more threads only contend (several workers run at once)
     run_dir = runs_root / spec.name
     run_dir.mkdir(parents=True, exist_ok=True)
+    # One process per run: a second one would train on the same checkpoint and mix the rows.
+    lock = open(run_dir / "run.lock", "w")
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        raise RuntimeError(f"the run {spec.name} is being trained by another process") from None
     meta_path = run_dir / "checkpoint.json"
     meta = json.loads(meta_path.read_text()) if meta_path.exists() else None
     if meta is not None and meta["episode"] >= spec.episodes:
@@ -197,6 +203,21 @@ def run(spec: RunSpec, csv_path: Path, runs_root: Path, progress: Any = None) ->
     return spec.name
 
 
+def _exit_with_parent() -> None:
+    """Stop this worker when the benchmark process that started it is gone (killed or stopped)."""
+    import threading
+    import time
+
+    parent = os.getppid()
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)  # the last checkpoint of the run is on disk; the rest of the episode is lost
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
 def _worker(spec: RunSpec, csv_path: str, runs_root: str, progress: Any) -> str:
     return run(spec, Path(csv_path), Path(runs_root), progress)
 
@@ -217,7 +238,7 @@ def run_all(specs: list[RunSpec], workers: int, csv_path: Path, runs_root: Path)
     context = multiprocessing.get_context("spawn")
     with context.Manager() as manager, tqdm(total=total, initial=start, unit="episode") as bar:
         progress = manager.Queue()
-        with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        with ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_exit_with_parent) as pool:
             futures = {pool.submit(_worker, s, str(csv_path), str(runs_root), progress): s for s in todo}
             pending = set(futures)
             while pending:
