@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import runpy
+from pathlib import Path
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -186,23 +189,14 @@ def test_float64_observations_are_cast_like_sb3_does():
 
 def test_user_problem_in_subprocesses():
     """A problem made of lambdas reaches SubprocVecEnv workers and comes back (RB-BNAF reads it)."""
-    from sb3_bnaf import ControlAffineProblem, ControlProblemEnv
+    from sb3_bnaf import ControlProblemEnv
 
-    problem = ControlAffineProblem(
-        name="double integrator",
-        horizon=2.0,
-        low=[-1.0],
-        high=[1.0],
-        initial_state=[1.0, 0.0],
-        drift=lambda t, x, ops: ops.stack([x[1], 0.0]),
-        control_matrix=lambda t, x, ops: ops.matrix([[0.0], [1.0]]),
-        control_cost=0.1,
-        terminal_reward=lambda x, ops: -(x[0] ** 2) - x[1] ** 2,
-    )
+    # The README's double integrator, a problem made of lambdas.
+    problem = runpy.run_path(str(Path(__file__).resolve().parents[1] / "examples" / "double_integrator.py"))["problem"]
     env = SubprocVecEnv([lambda: ControlProblemEnv(problem)] * 2)
     model = small_model(RBBNAF, env, learning_starts=32)
     model.learn(80)
-    assert model.policy.problem.name == "double integrator" and model.policy.dt == pytest.approx(0.1)
+    assert model.policy.problem.name == "Double integrator" and model.policy.dt == pytest.approx(0.1)
     env.close()
 
 
