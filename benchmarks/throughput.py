@@ -5,7 +5,10 @@ environment step from the moment the buffer holds one batch, on ``sb3_bnaf/Pendu
 alternate (A B C D E A B C D E ...) so that a change in the machine's load hits all of them alike,
 and the ratio to DDPG is taken between medians of the same run.
 
-    python benchmarks/throughput.py [--steps 3000] [--repeats 3] [--n-envs 1] [--threads N]
+    python benchmarks/throughput.py [--steps 3000] [--repeats 3] [--n-envs 1] [--threads N] [--compile]
+
+``--compile`` trains the NAF family with ``torch_compile=True`` (DDPG stays SB3's own); the
+one-time compilation happens in the untimed warm-up.
 
 Also reports the memory of a 1M-transition replay buffer (its arrays, and the process RSS growth).
 """
@@ -32,7 +35,7 @@ ENV_ID = "sb3_bnaf/Pendulum-v0"
 ALGOS = {"naf": NAF, "bnaf": BNAF, "rb_bnaf": RBBNAF, "gb_bnaf": GBBNAF, "ddpg": DDPG}
 
 
-def build(name: str, n_envs: int, buffer_size: int = 100_000):
+def build(name: str, n_envs: int, buffer_size: int = 100_000, torch_compile: bool = False):
     env = make_vec_env(ENV_ID, n_envs=n_envs)
     common = dict(
         learning_rate=1e-3,
@@ -50,11 +53,13 @@ def build(name: str, n_envs: int, buffer_size: int = 100_000):
         noise = OrnsteinUhlenbeckActionNoise(np.zeros(1), 0.3 * np.ones(1))
         return DDPG("MlpPolicy", env, action_noise=noise, policy_kwargs=dict(net_arch=[256, 128]), **common)
     noise = DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=1000)
-    return ALGOS[name]("MlpPolicy", env, action_noise=noise, policy_kwargs=dict(net_arch=[256, 128]), **common)
+    return ALGOS[name](
+        "MlpPolicy", env, action_noise=noise, torch_compile=torch_compile, policy_kwargs=dict(net_arch=[256, 128]), **common
+    )
 
 
-def steps_per_second(name: str, steps: int, n_envs: int) -> float:
-    model = build(name, n_envs)
+def steps_per_second(name: str, steps: int, n_envs: int, torch_compile: bool = False) -> float:
+    model = build(name, n_envs, torch_compile=torch_compile)
     model.learn(256)  # warm-up: fills one batch and runs the first updates (not timed)
     start = time.perf_counter()
     model.learn(steps, reset_num_timesteps=False)
@@ -82,6 +87,7 @@ def main() -> None:
     parser.add_argument("--n-envs", type=int, default=1)
     parser.add_argument("--threads", type=int, default=None, help="torch threads (default: torch's own choice)")
     parser.add_argument("--algos", default=",".join(ALGOS))
+    parser.add_argument("--compile", action="store_true", help="torch_compile=True for the NAF family")
     parser.add_argument("--no-memory", action="store_true")
     args = parser.parse_args()
     if args.threads:
@@ -89,12 +95,13 @@ def main() -> None:
     names = args.algos.split(",")
     print(
         f"# sb3-bnaf {sb3_bnaf.__version__}, torch {th.__version__}, {platform.processor() or platform.machine()}, "
-        f"{th.get_num_threads()} torch threads, n_envs={args.n_envs}, {args.steps} steps x {args.repeats} repeats"
+        f"{th.get_num_threads()} torch threads, n_envs={args.n_envs}, {args.steps} steps x {args.repeats} repeats, "
+        f"torch_compile={args.compile}"
     )
     results: dict[str, list[float]] = {name: [] for name in names}
     for repeat in range(args.repeats):
         for name in names:  # alternate the algorithms within every repeat
-            results[name].append(steps_per_second(name, args.steps, args.n_envs))
+            results[name].append(steps_per_second(name, args.steps, args.n_envs, args.compile))
             print(f"  repeat {repeat} {name:8s} {results[name][-1]:7.1f} steps/s", flush=True)
     medians = {name: statistics.median(values) for name, values in results.items()}
     print("\n| algorithm | median steps/s | ratio to DDPG |\n|---|---|---|")

@@ -11,6 +11,7 @@ import pytest
 import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.logger import KVWriter, Logger
 from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
@@ -162,10 +163,26 @@ def test_sb3_noises_and_callbacks_and_logger():
         model = small_model(BNAF, action_noise=noise, learning_starts=40)
         model.learn(100, callback=Counter())
     assert Counter.calls == 200
-    logged = model.logger.name_to_value
-    for key in ("train/loss", "train/value_mean", "train/centre_gap", "train/precision_eig_min", "train/precision_eig_max"):
-        assert key in logged
-    assert logged["train/precision_eig_min"] > 0
+
+
+def test_head_statistics_are_logged_with_every_dump():
+    class Capture(KVWriter):
+        def __init__(self) -> None:
+            self.dumps: list[dict] = []
+
+        def write(self, key_values, key_excluded, step=0) -> None:
+            self.dumps.append(dict(key_values))
+
+    capture = Capture()
+    model = small_model(BNAF, learning_starts=40)
+    model.set_logger(Logger(None, [capture]))
+    model.learn(2 * 110 + 10, log_interval=1)  # two episodes end: two dumps
+    assert len(capture.dumps) == 2
+    for logged in capture.dumps:
+        for key in ("train/loss", "train/value_mean", "train/centre_gap", "train/precision_eig_min", "train/precision_eig_max"):
+            assert np.isfinite(logged[key])
+        assert 0 < logged["train/precision_eig_min"] <= logged["train/precision_eig_max"]
+    assert capture.dumps[0]["train/value_mean"] != capture.dumps[1]["train/value_mean"]  # recomputed, not stale
 
 
 @pytest.mark.parametrize(

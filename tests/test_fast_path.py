@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import copy
+import os
+import shutil
+import struct
 
 import numpy as np
 import pytest
@@ -12,6 +15,7 @@ from torch import nn
 
 import sb3_bnaf  # noqa: F401
 from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF
+from sb3_bnaf.common.numerics import flush_denormals, flushing_denormals
 
 
 def tanh_box(nu, low, high):
@@ -79,11 +83,23 @@ def test_same_q_values_and_gradients(algo, env_id):
             th.testing.assert_close(mlp.biases[j].grad[i, 0, :cols], linear.bias.grad, rtol=1e-4, atol=1e-7)
 
 
+HAS_CXX = shutil.which(os.environ.get("CXX", "g++")) is not None
+
+
 @pytest.mark.parametrize("algo", [BNAF, GBBNAF])
-def test_same_first_updates_as_the_plain_training_step(algo):
-    """Three updates of train() (fused Adam, foreach Polyak) against plain Adam and SB3's polyak_update."""
+@pytest.mark.parametrize(
+    "torch_compile", [False, pytest.param(True, marks=pytest.mark.skipif(not HAS_CXX, reason="torch.compile needs g++"))]
+)
+def test_same_first_updates_as_the_plain_training_step(algo, torch_compile):
+    """Three updates of train() (fused Adam, foreach Polyak, compiled or not) against plain Adam and SB3's polyak_update."""
     model = algo(
-        "MlpPolicy", "sb3_bnaf/VanDerPol-v0", seed=0, batch_size=32, learning_starts=32, policy_kwargs=dict(net_arch=[32, 16])
+        "MlpPolicy",
+        "sb3_bnaf/VanDerPol-v0",
+        seed=0,
+        batch_size=32,
+        learning_starts=32,
+        torch_compile=torch_compile,
+        policy_kwargs=dict(net_arch=[32, 16]),
     )
     model.learn(40)  # fills the buffer; a few updates happen, which is fine: we start from here
     reference = copy.deepcopy(model.policy)
@@ -116,3 +132,39 @@ def test_same_first_updates_as_the_plain_training_step(algo):
         th.testing.assert_close(fast, plain, rtol=1e-5, atol=1e-6)
     for fast, plain in zip(model.policy.q_net_target.parameters(), reference_target.parameters()):
         th.testing.assert_close(fast, plain, rtol=1e-5, atol=1e-6)
+
+
+def adam_first_moment_after_zero_gradients(steps: int) -> th.Tensor:
+    """Adam's exp_avg of a parameter whose gradient was 1 once and exactly 0 afterwards (a dead unit)."""
+    weight = nn.Parameter(th.zeros(4))
+    optimizer = th.optim.Adam([weight], fused=True)
+    for step in range(steps):
+        weight.grad = th.ones(4) if step == 0 else th.zeros(4)
+        optimizer.step()
+    return optimizer.state[weight]["exp_avg"]
+
+
+def test_adam_moments_of_dead_units_stick_at_a_subnormal_unless_flushed():
+    """Why train() flushes subnormals: 0.9 x a subnormal of fewer than 5 ulps rounds back to itself."""
+    smallest = struct.unpack("<f", struct.pack("<I", 1))[0]
+    assert not flushing_denormals()
+    stuck = adam_first_moment_after_zero_gradients(1200)  # 0.1 * 0.9^n passes 1e-44 near n = 940
+    assert th.all((stuck > 0) & (stuck < 5 * smallest))
+    th.testing.assert_close(adam_first_moment_after_zero_gradients(3000), stuck, rtol=0, atol=0)  # for good
+    with flush_denormals():
+        assert flushing_denormals()
+        flushed = adam_first_moment_after_zero_gradients(1200)
+    assert th.all(flushed == 0)
+    assert not flushing_denormals()  # restored
+
+
+def test_training_leaves_the_flush_mode_as_it_was():
+    model = BNAF("MlpPolicy", "sb3_bnaf/VanDerPol-v0", seed=0, batch_size=16, policy_kwargs=dict(net_arch=[8]))
+    model.learn(40)
+    assert not flushing_denormals()
+    th.set_flush_denormal(True)
+    try:
+        model.learn(20)
+        assert flushing_denormals()  # a caller's own setting is kept
+    finally:
+        th.set_flush_denormal(False)

@@ -43,11 +43,16 @@ class StackedMLP(nn.Module):
         num_nets = len(self.output_dims)
         self.weights = nn.ParameterList()
         self.biases = nn.ParameterList()
+        self._layer_cache: tuple[tuple[th.Tensor, th.Tensor], ...] | None = None
         for fan_in, fan_out in itertools.pairwise(widths):
             # The same distribution as torch.nn.Linear's default initialisation, per network.
             bound = 1.0 / math.sqrt(fan_in)
             self.weights.append(nn.Parameter(th.empty(num_nets, fan_in, fan_out).uniform_(-bound, bound)))
             self.biases.append(nn.Parameter(th.empty(num_nets, 1, fan_out).uniform_(-bound, bound)))
+
+    @property
+    def dtype(self) -> th.dtype:
+        return self._layers[0][0].dtype
 
     @property
     def num_nets(self) -> int:
@@ -56,12 +61,36 @@ class StackedMLP(nn.Module):
     def forward(self, x: th.Tensor, nets: slice | None = None) -> th.Tensor:
         """Outputs of the networks ``nets`` (all by default), shape ``(K, batch, max_out)``."""
         nets = slice(None) if nets is None else nets
-        weights, biases = self.weights, self.biases
+        layers = self._layers
+        if nets is not None:
+            layers = tuple((w[nets], b[nets]) for w, b in layers)
+        (w, b), *hidden = layers
         # The first layer broadcasts the one input against all K weight matrices.
-        h = th.matmul(x.unsqueeze(0), weights[0][nets]) + biases[0][nets]
-        for w, b in zip(weights[1:], biases[1:]):
-            h = th.baddbmm(b[nets], self.activation(h), w[nets])
+        h = th.matmul(x.unsqueeze(0), w) + b
+        for w, b in hidden:
+            h = th.baddbmm(b, self.activation(h), w)
         return h
+
+    @property
+    def _layers(self) -> tuple[tuple[th.Tensor, th.Tensor], ...]:
+        # Indexing a ParameterList goes through Module.__getattr__ (microseconds per access, and
+        # the greedy action of a single observation is only ~15 small kernels), so the pairs are
+        # cached; they are rebuilt whenever the parameters may have been replaced.
+        if self._layer_cache is None:
+            self._layer_cache = tuple(zip(self.weights, self.biases))
+        return self._layer_cache
+
+    def _apply(self, fn, recurse=True):  # type: ignore[no-untyped-def]
+        self._layer_cache = None
+        return super()._apply(fn, recurse)
+
+    def _load_from_state_dict(self, *args, **kwargs) -> None:  # type: ignore[no-untyped-def]
+        self._layer_cache = None  # load_state_dict(assign=True) replaces the parameters
+        super()._load_from_state_dict(*args, **kwargs)
+
+    def __setstate__(self, state: dict) -> None:
+        super().__setstate__(state)
+        self._layer_cache = None
 
     def unstack(self) -> list[nn.Sequential]:
         """The same networks as separate ``nn.Sequential`` of ``nn.Linear`` (copies, for checks)."""

@@ -77,7 +77,7 @@ class QuadraticQNetwork(nn.Module):
 
     def features(self, obs: th.Tensor) -> th.Tensor:
         """SB3's preprocessing (float cast for Box, one-hot for discrete) and the features extractor."""
-        dtype = self.mlp.weights[0].dtype
+        dtype = self.mlp.dtype
         if isinstance(self.observation_space, spaces.Box) and not is_image_space(self.observation_space):
             # What preprocess_obs does for a Box (a float cast), but to the networks' dtype: a
             # float64 network (e.g. for gradient checks) must not see float32-rounded inputs.

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import functools
 import numbers
+from collections.abc import Callable
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -12,15 +14,44 @@ from stable_baselines3.common.buffers import ReplayBuffer
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
-from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, ReplayBufferSamples, Schedule
 from stable_baselines3.common.vec_env import VecEnv
 from torch.nn import functional as F
 
+from sb3_bnaf.common.numerics import flush_denormals
 from sb3_bnaf.common.policies import QuadraticPolicy, QuadraticQNetwork
+from sb3_bnaf.common.quadratic import QuadraticParts
 from sb3_bnaf.naf.policies import MlpPolicy, NAFPolicy
 
 SelfNAF = TypeVar("SelfNAF", bound="NAF")
 LOSSES = ("mse", "huber")
+
+
+def bellman_loss(
+    q_net: QuadraticQNetwork, q_net_target: QuadraticQNetwork, replay_data: ReplayBufferSamples, gamma: float, loss: str
+) -> tuple[th.Tensor, QuadraticParts]:
+    """The loss of Q(s, u) against y = r + gamma (1 - done) V_target(s'), and the parts of Q at s.
+
+    A function of the networks (not a method) so that one ``torch.compile`` of it serves every
+    model with the same architecture: the networks are arguments, not guarded constants.
+    """
+    discounts = replay_data.discounts if replay_data.discounts is not None else gamma
+    with th.no_grad():
+        next_values = q_net_target.value(replay_data.next_observations).unsqueeze(-1)
+        targets = (replay_data.rewards + (1 - replay_data.dones) * discounts * next_values).squeeze(-1)
+    head = q_net.head
+    # The buffer holds SB3's scaled actions; the head works in the environment's units.
+    actions = head.unscale_actions(replay_data.actions)
+    parts = q_net(replay_data.observations)
+    q_values = head.q_values(actions, parts)
+    value = F.mse_loss(q_values, targets) if loss == "mse" else F.smooth_l1_loss(q_values, targets)
+    return value, parts
+
+
+@functools.cache
+def compiled_bellman_loss() -> Callable[..., tuple[th.Tensor, QuadraticParts]]:
+    """``torch.compile(bellman_loss)``, made once per process on first use."""
+    return th.compile(bellman_loss)
 
 
 class NAF(OffPolicyAlgorithm):
@@ -51,6 +82,8 @@ class NAF(OffPolicyAlgorithm):
     :param n_steps: n-step returns (1 by default)
     :param loss: ``"mse"`` (default) or ``"huber"``
     :param max_grad_norm: clip the gradient norm to this value (None: no clipping)
+    :param torch_compile: compile the loss with ``torch.compile`` (about twice as fast a training step on
+        CPU, after a compilation of about 30 s on the first update; needs a C++ compiler)
     :param stats_window_size: window for the rollout statistics
     :param tensorboard_log: the log location for tensorboard (if None, no logging)
     :param policy_kwargs: additional arguments for the policy (``net_arch``, ``squash``, ...)
@@ -84,6 +117,7 @@ class NAF(OffPolicyAlgorithm):
         n_steps: int = 1,
         loss: str = "mse",
         max_grad_norm: float | None = None,
+        torch_compile: bool = False,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
         policy_kwargs: dict[str, Any] | None = None,
@@ -132,6 +166,8 @@ class NAF(OffPolicyAlgorithm):
         )
         self.loss = loss
         self.max_grad_norm = max_grad_norm
+        self.torch_compile = bool(torch_compile)
+        self._last_parts: QuadraticParts | None = None
         if _init_setup_model:
             self._setup_model()
 
@@ -147,6 +183,8 @@ class NAF(OffPolicyAlgorithm):
         super()._setup_model()
         self.q_net = self.policy.q_net
         self.q_net_target = self.policy.q_net_target
+        # torch.compile fuses the loss's forward and backward (one graph instead of ~100 small ops).
+        self._loss_function = compiled_bellman_loss() if self.torch_compile else bellman_loss
         self._params = list(self.q_net.parameters())
         self._target_params = list(self.q_net_target.parameters())
 
@@ -169,20 +207,22 @@ class NAF(OffPolicyAlgorithm):
     def train(self, gradient_steps: int, batch_size: int = 128) -> None:
         # No batch norm or dropout in these networks, so SB3's train/eval mode switch is not needed.
         self._update_learning_rate(self.policy.optimizer)
-        head = self.q_net.head
+        with flush_denormals():  # see flush_denormals: Adam's moments of dead units turn subnormal
+            loss_value = self._gradient_steps(gradient_steps, batch_size)
+        if not np.isfinite(loss_value):
+            raise FloatingPointError(
+                f"{type(self).__name__}: the loss became {loss_value} after {self._n_updates} updates; "
+                f"lower the learning_rate (now {self.lr_schedule(self._current_progress_remaining):g}) or set max_grad_norm"
+            )
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        self.logger.record("train/loss", loss_value)
+
+    def _gradient_steps(self, gradient_steps: int, batch_size: int) -> float:
+        """``gradient_steps`` updates of the Q-network and its target; returns their mean loss."""
         losses = []
         for _ in range(gradient_steps):
             replay_data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
-            discounts = replay_data.discounts if replay_data.discounts is not None else self.gamma
-            with th.no_grad():
-                next_values = self.q_net_target.value(replay_data.next_observations).unsqueeze(-1)
-                targets = (replay_data.rewards + (1 - replay_data.dones) * discounts * next_values).squeeze(-1)
-            # The buffer holds SB3's scaled actions; the head works in the environment's units.
-            actions = head.unscale_actions(replay_data.actions)
-            parts = self.q_net(replay_data.observations)
-            q_values = head.q_values(actions, parts)
-            loss = F.mse_loss(q_values, targets) if self.loss == "mse" else F.smooth_l1_loss(q_values, targets)
-
+            loss, parts = self._loss_function(self.q_net, self.q_net_target, replay_data, self.gamma, self.loss)
             self.policy.optimizer.zero_grad(set_to_none=True)
             loss.backward()
             if self.max_grad_norm is not None:
@@ -193,20 +233,18 @@ class NAF(OffPolicyAlgorithm):
                 th._foreach_lerp_(self._target_params, self._params, self.tau)
             losses.append(loss.detach())
         self._n_updates += gradient_steps
+        # Kept for the head statistics, which are only computed when the logs are written.
+        self._last_parts = QuadraticParts(*(part.detach() for part in parts))
+        return th.stack(losses).mean().item()
 
-        loss_value = th.stack(losses).mean().item()
-        if not np.isfinite(loss_value):
-            raise FloatingPointError(
-                f"{type(self).__name__}: the loss became {loss_value} after {self._n_updates} updates; "
-                f"lower the learning_rate (now {self.lr_schedule(self._current_progress_remaining):g}) or set max_grad_norm"
-            )
-        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
-        self.logger.record("train/loss", loss_value)
-        self._record_head_statistics(parts)
+    def dump_logs(self) -> None:
+        if self._last_parts is not None:
+            self._record_head_statistics(self._last_parts)
+        super().dump_logs()
 
-    def _record_head_statistics(self, parts: Any) -> None:
-        """Mean V, mean |mu~ - mu| and the range of P's eigenvalues over the last batch."""
-        with th.no_grad():
+    def _record_head_statistics(self, parts: QuadraticParts) -> None:
+        """Mean V, mean |mu~ - mu| and the range of P's eigenvalues over the last training batch."""
+        with th.no_grad(), flush_denormals():
             eigenvalues = th.linalg.eigvalsh(parts.precision) if parts.precision.shape[-1] > 1 else parts.precision[..., 0]
             self.logger.record("train/value_mean", parts.value.mean().item())
             self.logger.record("train/centre_gap", (parts.centre - parts.greedy).norm(dim=-1).mean().item())
@@ -232,7 +270,8 @@ class NAF(OffPolicyAlgorithm):
         )
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "q_net", "q_net_target", "_params", "_target_params"]
+        excluded = ["q_net", "q_net_target", "_params", "_target_params", "_last_parts", "_loss_function"]
+        return [*super()._excluded_save_params(), *excluded]
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         return ["policy", "policy.optimizer"], []
