@@ -11,7 +11,13 @@ plays one deterministic episode; the problems are deterministic, so one episode 
 return. Each evaluation is appended to ``benchmarks/results/paper.csv``
 (``algo,env,seed,episode,greedy_return``) right after the run's checkpoint (model, replay buffer and
 noise state) is written, so an interrupted benchmark loses at most the episodes since the last
-checkpoint of each run in progress; a rerun skips finished runs and resumes the others.
+checkpoint of each run in progress; a rerun skips finished runs and resumes the others. A run
+whose final row is in the CSV counts as finished even where its checkpoints are not (another
+machine); an unfinished one without its checkpoint restarts and its rows are replaced.
+
+Variants for tuning go through the same path: ``--hyperparams learning_rate:"'lin_1e-3'"`` overrides
+the files as the Zoo's flag does (write them to their own ``--csv`` and ``--runs-dir``), and
+``--torch-compile`` compiles the NAF family's loss (faster; the same settings).
 """
 
 from __future__ import annotations
@@ -32,6 +38,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from rl_zoo3.utils import StoreDict
 
 from sb3_bnaf.common.evaluation import greedy_return
 
@@ -58,6 +65,8 @@ class RunSpec:
     seed: int
     episodes: int
     eval_every: int
+    #: Hyperparameters that replace those of ``hyperparams/<algo>.yml`` (as the Zoo's ``--hyperparams``).
+    overrides: tuple[tuple[str, Any], ...] = ()
 
     @property
     def name(self) -> str:
@@ -110,6 +119,30 @@ def append_row(csv_path: Path, row: dict[str, Any]) -> None:
             os.fsync(f.fileno())
 
 
+def run_episodes(csv_path: Path, spec: RunSpec) -> list[int]:
+    """The episodes of ``spec``'s run that the CSV holds, in order."""
+    key = (spec.algo, spec.env_id, spec.seed)
+    return sorted(r["episode"] for r in read_rows(csv_path) if (r["algo"], r["env"], r["seed"]) == key)
+
+
+def drop_rows(csv_path: Path, spec: RunSpec) -> int:
+    """Remove the rows of ``spec``'s run (it restarts from scratch); returns how many there were."""
+    if not csv_path.exists():
+        return 0
+    with _locked(csv_path):
+        rows = read_rows(csv_path)
+        kept = [r for r in rows if (r["algo"], r["env"], r["seed"]) != (spec.algo, spec.env_id, spec.seed)]
+        if len(kept) == len(rows):
+            return 0
+        tmp = csv_path.with_suffix(".tmp")
+        with open(tmp, "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=CSV_FIELDS)
+            writer.writeheader()
+            writer.writerows({**r, "greedy_return": f"{r['greedy_return']:.6f}"} for r in kept)
+        os.replace(tmp, csv_path)
+    return len(rows) - len(kept)
+
+
 # ============================================================================== one run
 def _build_model(spec: RunSpec, run_dir: Path) -> Any:
     """The model exactly as ``python -m sb3_bnaf.train`` builds it (the Zoo's experiment manager)."""
@@ -125,6 +158,7 @@ def _build_model(spec: RunSpec, run_dir: Path) -> Any:
         str(run_dir / "zoo"),
         n_timesteps=steps,
         eval_freq=-1,
+        hyperparams=dict(spec.overrides) or None,
         seed=spec.seed,
         verbose=0,
         device="cpu",
@@ -136,23 +170,36 @@ def _build_model(spec: RunSpec, run_dir: Path) -> Any:
 def run(spec: RunSpec, csv_path: Path, runs_root: Path, progress: Any = None) -> str:
     """Train one run to its end, resuming from its checkpoint; returns its name."""
     import torch as th
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    from sb3_bnaf.zoo import ALGO_CLASSES
 
     th.set_num_threads(1)  # small networks: more threads only contend (several workers run at once)
     run_dir = runs_root / spec.name
     run_dir.mkdir(parents=True, exist_ok=True)
-    # One process per run: a second one would train on the same checkpoint and mix the rows.
-    lock = open(run_dir / "run.lock", "w")
-    try:
-        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        raise RuntimeError(f"the run {spec.name} is being trained by another process") from None
+    # One process per run: a second one would train on the same checkpoint and mix the rows. The
+    # lock is released explicitly: a frame kept alive by a stored traceback would otherwise hold it.
+    with open(run_dir / "run.lock", "w") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise RuntimeError(f"the run {spec.name} is being trained by another process") from None
+        return _train(spec, csv_path, run_dir, progress)
+
+
+def _train(spec: RunSpec, csv_path: Path, run_dir: Path, progress: Any) -> str:
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    from sb3_bnaf.zoo import ALGO_CLASSES
+
     meta_path = run_dir / "checkpoint.json"
     meta = json.loads(meta_path.read_text()) if meta_path.exists() else None
     if meta is not None and meta["episode"] >= spec.episodes:
         return spec.name
+    if meta is None:
+        if spec.episodes in run_episodes(csv_path, spec):
+            return spec.name  # finished where its checkpoints were (e.g. another machine): the CSV is the result
+        # Unfinished and its checkpoint is not here: it restarts, and its rows would mix two trainings.
+        dropped = drop_rows(csv_path, spec)
+        if dropped:
+            print(f"{spec.name}: no checkpoint in {run_dir}; restarting it and replacing its {dropped} rows")
     model, total_steps = _build_model(spec, run_dir)
     if meta is not None:
         import stable_baselines3 as sb3
@@ -222,18 +269,22 @@ def _worker(spec: RunSpec, csv_path: str, runs_root: str, progress: Any) -> str:
     return run(spec, Path(csv_path), Path(runs_root), progress)
 
 
-def done_episodes(spec: RunSpec, runs_root: Path) -> int:
+def done_episodes(spec: RunSpec, runs_root: Path, csv_path: Path) -> int:
+    """Episodes trained so far: the checkpoint's, or all of them if the CSV holds the final row."""
     meta_path = runs_root / spec.name / "checkpoint.json"
-    return json.loads(meta_path.read_text())["episode"] if meta_path.exists() else 0
+    if meta_path.exists():
+        return json.loads(meta_path.read_text())["episode"]
+    return spec.episodes if spec.episodes in run_episodes(csv_path, spec) else 0
 
 
 def run_all(specs: list[RunSpec], workers: int, csv_path: Path, runs_root: Path) -> None:
     """Run the specs in ``workers`` processes, with a progress bar over all their episodes."""
     from tqdm import tqdm
 
-    todo = [s for s in specs if done_episodes(s, runs_root) < s.episodes]
+    done = {s: done_episodes(s, runs_root, csv_path) for s in specs}
+    todo = [s for s in specs if done[s] < s.episodes]
     total = sum(s.episodes for s in specs)
-    start = sum(min(done_episodes(s, runs_root), s.episodes) for s in specs)
+    start = sum(min(done[s], s.episodes) for s in specs)
     print(f"{len(specs)} runs, {len(specs) - len(todo)} finished; {len(todo)} to run with {workers} worker(s)")
     context = multiprocessing.get_context("spawn")
     with context.Manager() as manager, tqdm(total=total, initial=start, unit="episode") as bar:
@@ -342,6 +393,17 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seeds", default="0,1,2,3,4")
     parser.add_argument("--episodes", type=int, default=1000)
     parser.add_argument("--eval-every", type=int, default=20)
+    parser.add_argument(
+        "--hyperparams",
+        nargs="+",
+        action=StoreDict,
+        default={},
+        help="override hyperparameters of every selected algorithm, as the Zoo's (e.g. learning_rate:'lin_1e-3'); "
+        "give such runs their own --csv and --runs-dir",
+    )
+    parser.add_argument(
+        "--torch-compile", action="store_true", help="train the NAF family with torch_compile=True (DDPG is unchanged)"
+    )
     parser.add_argument("--csv", type=Path, default=DEFAULT_CSV)
     parser.add_argument("--runs-dir", type=Path, default=DEFAULT_RUNS)
     parser.add_argument("--out-dir", type=Path, default=Path("docs/benchmark"))
@@ -359,8 +421,13 @@ def main(argv: list[str] | None = None) -> None:
     if args.workers < 1 or args.episodes < 1 or args.eval_every < 1:
         parser.error("--workers, --episodes and --eval-every must be >= 1")
     seeds = [int(s) for s in args.seeds.split(",")]
+
     # Seed-major order: a partial benchmark has every (algorithm, problem) pair at the lower seeds.
-    specs = [RunSpec(a, e, s, args.episodes, args.eval_every) for s in seeds for e in envs for a in algos]
+    def overrides(algo: str) -> tuple[tuple[str, Any], ...]:
+        compile_flag = {"torch_compile": True} if args.torch_compile and algo != "ddpg" else {}
+        return tuple(sorted({**args.hyperparams, **compile_flag}.items()))
+
+    specs = [RunSpec(a, e, s, args.episodes, args.eval_every, overrides(a)) for s in seeds for e in envs for a in algos]
     run_all(specs, args.workers, args.csv, args.runs_dir)
     print(report(args.csv, args.out_dir))
 

@@ -65,6 +65,12 @@ def test_bad_hyperparameters_are_value_errors(kwargs, match):
         BNAF("MlpPolicy", VDP, **kwargs)
 
 
+def test_torch_compile_without_a_compiler_is_a_value_error(monkeypatch):
+    monkeypatch.setenv("CXX", "no-such-compiler")
+    with pytest.raises(ValueError, match="torch_compile=True needs a C"):
+        BNAF("MlpPolicy", VDP, torch_compile=True, device="cpu")
+
+
 def test_non_box_action_space_is_a_value_error():
     for algo in ALGOS:
         with pytest.raises(ValueError, match="Box"):
@@ -179,7 +185,13 @@ def test_head_statistics_are_logged_with_every_dump():
     model.learn(2 * 110 + 10, log_interval=1)  # two episodes end: two dumps
     assert len(capture.dumps) == 2
     for logged in capture.dumps:
-        for key in ("train/loss", "train/value_mean", "train/centre_gap", "train/precision_eig_min", "train/precision_eig_max"):
+        for key in (
+            "train/loss",
+            "train/value_mean",
+            "train/centre_gap",
+            "train/precision_eig_min",
+            "train/precision_eig_max",
+        ):
             assert np.isfinite(logged[key])
         assert 0 < logged["train/precision_eig_min"] <= logged["train/precision_eig_max"]
     assert capture.dumps[0]["train/value_mean"] != capture.dumps[1]["train/value_mean"]  # recomputed, not stale

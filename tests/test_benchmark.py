@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import shutil
 
 from sb3_bnaf.benchmark import RunSpec, read_rows, report, run, run_all
 
@@ -16,9 +17,18 @@ def test_runs_resume_and_report(tmp_path):
     run(RunSpec("rb_bnaf", "sb3_bnaf/Pendulum-v0", 0, episodes=4, eval_every=2), csv_path, runs)
     rows = read_rows(csv_path)
     assert [r["episode"] for r in rows] == [0, 2, 4] and rows[:2] == first
-    # A finished run is skipped: nothing is appended.
+    # A finished run is skipped: nothing is appended, also where its checkpoints are gone (another machine).
     run(RunSpec("rb_bnaf", "sb3_bnaf/Pendulum-v0", 0, episodes=4, eval_every=2), csv_path, runs)
     assert read_rows(csv_path) == rows
+    shutil.rmtree(runs / "rb_bnaf")
+    run(RunSpec("rb_bnaf", "sb3_bnaf/Pendulum-v0", 0, episodes=4, eval_every=2), csv_path, runs)
+    assert read_rows(csv_path) == rows and not any((runs / "rb_bnaf").rglob("model.zip"))  # not retrained
+    # An unfinished run without its checkpoint restarts, and its old rows are replaced, not mixed in.
+    run(RunSpec("naf", "sb3_bnaf/Pendulum-v0", 0, episodes=2, eval_every=2), csv_path, runs)
+    shutil.rmtree(runs / "naf")
+    run(RunSpec("naf", "sb3_bnaf/Pendulum-v0", 0, episodes=4, eval_every=2), csv_path, runs)
+    assert [r["episode"] for r in read_rows(csv_path) if r["algo"] == "naf"] == [0, 2, 4]
+    assert [r for r in read_rows(csv_path) if r["algo"] == "rb_bnaf"] == rows
     # The pool path (one worker process) with DDPG from the Zoo's path and the project's ddpg.yml.
     run_all([RunSpec("ddpg", "sb3_bnaf/Pendulum-v0", 0, episodes=2, eval_every=2)], 1, csv_path, runs)
     with open(csv_path) as f:

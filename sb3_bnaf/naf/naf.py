@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import functools
 import numbers
+import os
+import shutil
 from collections.abc import Callable
 from typing import Any, ClassVar, TypeVar
 
@@ -15,6 +17,7 @@ from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, ReplayBufferSamples, Schedule
+from stable_baselines3.common.utils import get_device
 from stable_baselines3.common.vec_env import VecEnv
 from torch.nn import functional as F
 
@@ -136,6 +139,8 @@ class NAF(OffPolicyAlgorithm):
             raise ValueError(f"loss must be one of {LOSSES}, got {loss!r}")
         if max_grad_norm is not None and not max_grad_norm > 0:
             raise ValueError(f"max_grad_norm must be > 0 or None, got {max_grad_norm!r}")
+        if torch_compile and get_device(device).type == "cpu" and shutil.which(os.environ.get("CXX", "g++")) is None:
+            raise ValueError("torch_compile=True needs a C++ compiler for torch.compile on the CPU (g++, or the one in $CXX)")
         if learning_starts is None:
             learning_starts = int(batch_size)
         super().__init__(
