@@ -26,7 +26,7 @@ train: install
 	$(PY) -m sb3_bnaf.main_job
 
 benchmark: install
-	$(PY) -m sb3_bnaf.benchmark --workers 2
+	$(PY) -m sb3_bnaf.benchmark --workers 2 --torch-compile
 
 benchmark-report: install
 	$(PY) -m sb3_bnaf.benchmark report

@@ -338,9 +338,13 @@ def report(csv_path: Path = DEFAULT_CSV, out_dir: Path = Path("docs/benchmark"))
         "reported value at episode 1000 (their problems differ slightly: compare the gaps). "
         "Episodes < 1000 mean the runs are unfinished.",
         "",
-        "| problem | J* | algorithm | episode | seeds | median return | [min, max] | median gap | authors |",
-        "|---|---|---|---|---|---|---|---|---|",
+        f"'late median' is the median over seeds of each seed's median over its last {LATE_EVALUATIONS} "
+        "evaluations: the greedy return swings from one evaluation to the next, and it shows where a run has settled.",
+        "",
+        "| problem | J* | algorithm | episode | seeds | median return | [min, max] | median gap | late median | authors |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
+    summary = ["", "## Against the targets", "", *TARGETS_HEADER]
     for env_id in PAPER_ENVS:
         optimum = reference_value(env_id)
         env_rows = [r for r in rows if r["env"] == env_id]
@@ -364,7 +368,8 @@ def report(csv_path: Path = DEFAULT_CSV, out_dir: Path = Path("docs/benchmark"))
             authors = AUTHORS_RESULTS[env_id][algo]
             lines.append(
                 f"| {env_id} | {optimum:.4f} | {algo} | {last} | {len(values)} | {median:.4f} | "
-                f"[{min(values):.4f}, {max(values):.4f}] | {optimum - median:.4f} | {authors:g} |"
+                f"[{min(values):.4f}, {max(values):.4f}] | {optimum - median:.4f} | "
+                f"{late_median(algo_rows):.4f} | {authors:g} |"
             )
         if env_rows:
             ax.axhline(optimum, color="black", linestyle="--", linewidth=1, label=f"J* = {optimum:.4f}")
@@ -378,9 +383,52 @@ def report(csv_path: Path = DEFAULT_CSV, out_dir: Path = Path("docs/benchmark"))
             fig.tight_layout()
             fig.savefig(out_dir / f"{env_id.split('/')[-1]}.png", dpi=110)
             plt.close(fig)
-    text = "\n".join(lines) + "\n"
+        summary.extend(target_lines(env_id, optimum, finals))
+    text = "\n".join(lines + summary) + "\n"
     (out_dir / "RESULTS.md").write_text(text)
     return text
+
+
+#: The issue's goals: the best BNAF variant's median final return within these of J*.
+TARGET_GAPS = {
+    "sb3_bnaf/VanDerPol-v0": 0.05,
+    "sb3_bnaf/Pendulum-v0": 0.10,
+    "sb3_bnaf/DubinsCar-v0": 0.20,
+    "sb3_bnaf/TargetProblem-v0": 0.50,
+}
+LATE_EVALUATIONS = 10
+TARGETS_HEADER = [
+    "| problem | best BNAF variant | its median gap | target gap | met | RB-BNAF ≥ DDPG | GB-BNAF ≥ DDPG |",
+    "|---|---|---|---|---|---|---|",
+]
+
+
+def late_median(algo_rows: list[dict[str, Any]], last: int = LATE_EVALUATIONS) -> float:
+    """Median over seeds of each seed's median greedy return over its last ``last`` evaluations."""
+    per_seed: dict[int, list[tuple[int, float]]] = {}
+    for r in algo_rows:
+        per_seed.setdefault(r["seed"], []).append((r["episode"], r["greedy_return"]))
+    return float(np.median([np.median([v for _, v in sorted(evals)[-last:]]) for evals in per_seed.values()]))
+
+
+def target_lines(env_id: str, optimum: float, finals: dict[tuple[str, str], tuple[int, list[float]]]) -> list[str]:
+    """One row of the targets table: is the best BNAF variant close enough, and do RB/GB match DDPG?"""
+    medians = {algo: float(np.median(finals[env_id, algo][1])) for algo in PAPER_ALGOS if (env_id, algo) in finals}
+    variants = [a for a in ("bnaf", "rb_bnaf", "gb_bnaf") if a in medians]
+    if not variants:
+        return []
+    best = max(variants, key=medians.__getitem__)
+    gap = optimum - medians[best]
+
+    def against_ddpg(algo: str) -> str:
+        if algo not in medians or "ddpg" not in medians:
+            return "–"
+        return "yes" if medians[algo] >= medians["ddpg"] else "no"
+
+    return [
+        f"| {env_id} | {best} | {gap:.4f} | {TARGET_GAPS[env_id]:.2f} | {'yes' if gap <= TARGET_GAPS[env_id] else 'no'} | "
+        f"{against_ddpg('rb_bnaf')} | {against_ddpg('gb_bnaf')} |"
+    ]
 
 
 # =================================================================================== CLI

@@ -5,7 +5,7 @@ from __future__ import annotations
 import csv
 import shutil
 
-from sb3_bnaf.benchmark import RunSpec, read_rows, report, run, run_all
+from sb3_bnaf.benchmark import RunSpec, late_median, read_rows, report, run, run_all, target_lines
 
 
 def test_runs_resume_and_report(tmp_path):
@@ -39,3 +39,17 @@ def test_runs_resume_and_report(tmp_path):
     assert "| sb3_bnaf/Pendulum-v0 |" in text and "rb_bnaf" in text and "ddpg" in text
     assert (tmp_path / "docs" / "Pendulum-v0.png").stat().st_size > 10_000
     assert (tmp_path / "docs" / "RESULTS.md").read_text() == text
+
+
+def test_late_median_and_targets_table():
+    rows = [
+        dict(algo="rb_bnaf", env="sb3_bnaf/VanDerPol-v0", seed=s, episode=e, greedy_return=-float(e + s))
+        for s in (0, 1)
+        for e in range(0, 60, 20)
+    ]
+    # Seed 0: last two evaluations -20, -40 (median -30); seed 1: -21, -41 (median -31); median of those: -30.5.
+    assert late_median(rows, last=2) == -30.5
+    finals = {("sb3_bnaf/VanDerPol-v0", "rb_bnaf"): (40, [-0.06, -0.08]), ("sb3_bnaf/VanDerPol-v0", "ddpg"): (40, [-0.1])}
+    (line,) = target_lines("sb3_bnaf/VanDerPol-v0", -0.03, finals)
+    # Median -0.07: gap 0.04 <= 0.05, met; RB (-0.07) >= DDPG (-0.1); no GB-BNAF rows.
+    assert line == "| sb3_bnaf/VanDerPol-v0 | rb_bnaf | 0.0400 | 0.05 | yes | yes | – |"
