@@ -29,7 +29,7 @@ benchmark: install
 	$(PY) -m sb3_bnaf.benchmark --workers 2 --torch-compile
 
 benchmark-report: install
-	$(PY) -m sb3_bnaf.benchmark report
+	$(PY) -m sb3_bnaf.benchmark report --readme README.md
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info .pytest_cache .ruff_cache logs

@@ -421,14 +421,28 @@ def target_lines(env_id: str, optimum: float, finals: dict[tuple[str, str], tupl
     gap = optimum - medians[best]
 
     def against_ddpg(algo: str) -> str:
-        if algo not in medians or "ddpg" not in medians:
-            return "–"
+        if algo not in medians or "ddpg" not in medians or finals[env_id, algo][0] != finals[env_id, "ddpg"][0]:
+            return "–"  # compared only at the same episode
         return "yes" if medians[algo] >= medians["ddpg"] else "no"
 
     return [
         f"| {env_id} | {best} | {gap:.4f} | {TARGET_GAPS[env_id]:.2f} | {'yes' if gap <= TARGET_GAPS[env_id] else 'no'} | "
         f"{against_ddpg('rb_bnaf')} | {against_ddpg('gb_bnaf')} |"
     ]
+
+
+README_START, README_END = "<!-- benchmark-results:start -->", "<!-- benchmark-results:end -->"
+
+
+def update_readme(readme: Path, report_text: str) -> None:
+    """Replace what lies between the README's results markers with the report's tables."""
+    content = readme.read_text()
+    if README_START not in content or README_END not in content:
+        raise ValueError(f"{readme} has no {README_START} ... {README_END} block to fill in")
+    tables = report_text[report_text.index("| problem |") :].replace("## Against the targets", "Against the targets:")
+    head, rest = content.split(README_START, 1)
+    _, tail = rest.split(README_END, 1)
+    readme.write_text(f"{head}{README_START}\n{tables}{README_END}{tail}")
 
 
 # =================================================================================== CLI
@@ -455,9 +469,15 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--csv", type=Path, default=DEFAULT_CSV)
     parser.add_argument("--runs-dir", type=Path, default=DEFAULT_RUNS)
     parser.add_argument("--out-dir", type=Path, default=Path("docs/benchmark"))
+    parser.add_argument(
+        "--readme", type=Path, default=None, help="report: also put the tables into this file between its results markers"
+    )
     args = parser.parse_args(argv)
     if args.command == "report":
-        print(report(args.csv, args.out_dir))
+        text = report(args.csv, args.out_dir)
+        if args.readme is not None:
+            update_readme(args.readme, text)
+        print(text)
         return
     algos, envs = args.algos.split(","), args.envs.split(",")
     for algo in algos:

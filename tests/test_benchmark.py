@@ -5,7 +5,9 @@ from __future__ import annotations
 import csv
 import shutil
 
-from sb3_bnaf.benchmark import RunSpec, late_median, read_rows, report, run, run_all, target_lines
+import pytest
+
+from sb3_bnaf.benchmark import RunSpec, late_median, read_rows, report, run, run_all, target_lines, update_readme
 
 
 def test_runs_resume_and_report(tmp_path):
@@ -53,3 +55,18 @@ def test_late_median_and_targets_table():
     (line,) = target_lines("sb3_bnaf/VanDerPol-v0", -0.03, finals)
     # Median -0.07: gap 0.04 <= 0.05, met; RB (-0.07) >= DDPG (-0.1); no GB-BNAF rows.
     assert line == "| sb3_bnaf/VanDerPol-v0 | rb_bnaf | 0.0400 | 0.05 | yes | yes | – |"
+    finals["sb3_bnaf/VanDerPol-v0", "ddpg"] = (20, [-0.1])  # DDPG not as far yet: no comparison
+    assert target_lines("sb3_bnaf/VanDerPol-v0", -0.03, finals)[0].endswith("| yes | – | – |")
+
+
+def test_report_fills_the_readme_between_its_markers(tmp_path):
+    readme = tmp_path / "README.md"
+    readme.write_text("intro\n<!-- benchmark-results:start -->\nold\n<!-- benchmark-results:end -->\nrest\n")
+    update_readme(readme, "# title\n\ntext\n\n| problem | x |\n|---|---|\n| a | 1 |\n\n## Against the targets\n\n| t |\n")
+    assert readme.read_text() == (
+        "intro\n<!-- benchmark-results:start -->\n| problem | x |\n|---|---|\n| a | 1 |\n\nAgainst the targets:\n\n| t |\n"
+        "<!-- benchmark-results:end -->\nrest\n"
+    )
+    (tmp_path / "bare.md").write_text("no markers")
+    with pytest.raises(ValueError, match="no <!-- benchmark-results:start -->"):
+        update_readme(tmp_path / "bare.md", "| problem |")
