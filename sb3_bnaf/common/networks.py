@@ -60,7 +60,6 @@ class StackedMLP(nn.Module):
 
     def forward(self, x: th.Tensor, nets: slice | None = None) -> th.Tensor:
         """Outputs of the networks ``nets`` (all by default), shape ``(K, batch, max_out)``."""
-        nets = slice(None) if nets is None else nets
         layers = self._layers
         if nets is not None:
             layers = tuple((w[nets], b[nets]) for w, b in layers)
