@@ -7,6 +7,7 @@ and the ratio to DDPG is taken between medians of the same run.
 
     python benchmarks/throughput.py [--steps 3000] [--repeats 3] [--n-envs 1] [--threads N] [--compile]
 
+``--no-flush`` trains them without the subnormal flush of ``train()`` (an A/B of that change).
 ``--compile`` trains the NAF family with ``torch_compile=True`` (DDPG stays SB3's own); the
 one-time compilation happens in the untimed warm-up.
 
@@ -16,11 +17,13 @@ Also reports the memory of a 1M-transition replay buffer (its arrays, and the pr
 from __future__ import annotations
 
 import argparse
+import contextlib
 import gc
 import platform
 import resource
 import statistics
 import time
+from unittest import mock
 
 import numpy as np
 import torch as th
@@ -88,15 +91,18 @@ def main() -> None:
     parser.add_argument("--threads", type=int, default=None, help="torch threads (default: torch's own choice)")
     parser.add_argument("--algos", default=",".join(ALGOS))
     parser.add_argument("--compile", action="store_true", help="torch_compile=True for the NAF family")
+    parser.add_argument("--no-flush", action="store_true", help="train as plain IEEE (no subnormal flush), for an A/B")
     parser.add_argument("--no-memory", action="store_true")
     args = parser.parse_args()
     if args.threads:
         th.set_num_threads(args.threads)
+    if args.no_flush:
+        mock.patch("sb3_bnaf.naf.naf.flush_denormals", contextlib.nullcontext).start()
     names = args.algos.split(",")
     print(
         f"# sb3-bnaf {sb3_bnaf.__version__}, torch {th.__version__}, {platform.processor() or platform.machine()}, "
         f"{th.get_num_threads()} torch threads, n_envs={args.n_envs}, {args.steps} steps x {args.repeats} repeats, "
-        f"torch_compile={args.compile}"
+        f"torch_compile={args.compile}, subnormals {'kept' if args.no_flush else 'flushed'} in train()"
     )
     results: dict[str, list[float]] = {name: [] for name in names}
     for repeat in range(args.repeats):

@@ -139,6 +139,8 @@ def drop_rows(csv_path: Path, spec: RunSpec) -> int:
             writer = csv.DictWriter(f, fieldnames=CSV_FIELDS)
             writer.writeheader()
             writer.writerows({**r, "greedy_return": f"{r['greedy_return']:.6f}"} for r in kept)
+            f.flush()
+            os.fsync(f.fileno())
         os.replace(tmp, csv_path)
     return len(rows) - len(kept)
 
@@ -176,7 +178,9 @@ def run(spec: RunSpec, csv_path: Path, runs_root: Path, progress: Any = None) ->
     run_dir.mkdir(parents=True, exist_ok=True)
     # One process per run: a second one would train on the same checkpoint and mix the rows. The
     # lock is released explicitly: a frame kept alive by a stored traceback would otherwise hold it.
-    with open(run_dir / "run.lock", "w") as lock:
+    lock_dir = csv_path.parent / f".{csv_path.stem}.locks"  # beside the CSV that the run writes to
+    lock_dir.mkdir(parents=True, exist_ok=True)
+    with open(lock_dir / f"{spec.name.replace('/', '-')}.lock", "w") as lock:
         try:
             fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
@@ -281,15 +285,20 @@ def run_all(specs: list[RunSpec], workers: int, csv_path: Path, runs_root: Path)
     """Run the specs in ``workers`` processes, with a progress bar over all their episodes."""
     from tqdm import tqdm
 
-    done = {s: done_episodes(s, runs_root, csv_path) for s in specs}
-    todo = [s for s in specs if done[s] < s.episodes]
+    done = {s.name: done_episodes(s, runs_root, csv_path) for s in specs}
+    todo = [s for s in specs if done[s.name] < s.episodes]
     total = sum(s.episodes for s in specs)
-    start = sum(min(done[s], s.episodes) for s in specs)
+    start = sum(min(done[s.name], s.episodes) for s in specs)
     print(f"{len(specs)} runs, {len(specs) - len(todo)} finished; {len(todo)} to run with {workers} worker(s)")
     context = multiprocessing.get_context("spawn")
     with context.Manager() as manager, tqdm(total=total, initial=start, unit="episode") as bar:
         progress = manager.Queue()
-        with ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_exit_with_parent) as pool:
+        # One process per run: torch.compile's graphs of one configuration do not pile up against
+        # dynamo's per-process recompile limit across the 16 configurations (the compiled kernels
+        # are cached on disk, so a new process does not compile from scratch).
+        with ProcessPoolExecutor(
+            max_workers=workers, mp_context=context, initializer=_exit_with_parent, max_tasks_per_child=1
+        ) as pool:
             futures = {pool.submit(_worker, s, str(csv_path), str(runs_root), progress): s for s in todo}
             pending = set(futures)
             while pending:
@@ -398,8 +407,8 @@ TARGET_GAPS = {
 }
 LATE_EVALUATIONS = 10
 TARGETS_HEADER = [
-    "| problem | best BNAF variant | its median gap | target gap | met | RB-BNAF ≥ DDPG | GB-BNAF ≥ DDPG |",
-    "|---|---|---|---|---|---|---|",
+    "| problem | episode | best BNAF variant | its median gap | target gap | met | RB-BNAF ≥ DDPG | GB-BNAF ≥ DDPG |",
+    "|---|---|---|---|---|---|---|---|",
 ]
 
 
@@ -417,7 +426,9 @@ def target_lines(env_id: str, optimum: float, finals: dict[tuple[str, str], tupl
     variants = [a for a in ("bnaf", "rb_bnaf", "gb_bnaf") if a in medians]
     if not variants:
         return []
-    best = max(variants, key=medians.__getitem__)
+    # The best variant among those that reached the furthest episode: no comparison across episodes.
+    furthest = max(finals[env_id, a][0] for a in variants)
+    best = max((a for a in variants if finals[env_id, a][0] == furthest), key=medians.__getitem__)
     gap = optimum - medians[best]
 
     def against_ddpg(algo: str) -> str:
@@ -426,7 +437,8 @@ def target_lines(env_id: str, optimum: float, finals: dict[tuple[str, str], tupl
         return "yes" if medians[algo] >= medians["ddpg"] else "no"
 
     return [
-        f"| {env_id} | {best} | {gap:.4f} | {TARGET_GAPS[env_id]:.2f} | {'yes' if gap <= TARGET_GAPS[env_id] else 'no'} | "
+        f"| {env_id} | {furthest} | {best} | {gap:.4f} | {TARGET_GAPS[env_id]:.2f} | "
+        f"{'yes' if gap <= TARGET_GAPS[env_id] else 'no'} | "
         f"{against_ddpg('rb_bnaf')} | {against_ddpg('gb_bnaf')} |"
     ]
 
@@ -488,6 +500,8 @@ def main(argv: list[str] | None = None) -> None:
             parser.error(f"--envs: unknown environment {env_id!r}; choose from {', '.join(PAPER_ENVS)}")
     if args.workers < 1 or args.episodes < 1 or args.eval_every < 1:
         parser.error("--workers, --episodes and --eval-every must be >= 1")
+    if args.hyperparams and (args.csv == DEFAULT_CSV or args.runs_dir == DEFAULT_RUNS):
+        parser.error("--hyperparams runs are another experiment: give them their own --csv and --runs-dir")
     seeds = [int(s) for s in args.seeds.split(",")]
 
     # Seed-major order: a partial benchmark has every (algorithm, problem) pair at the lower seeds.

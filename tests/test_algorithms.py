@@ -182,8 +182,12 @@ def test_head_statistics_are_logged_with_every_dump():
     capture = Capture()
     model = small_model(BNAF, learning_starts=40)
     model.set_logger(Logger(None, [capture]))
+    computed = []
+    record = model._record_head_statistics
+    model._record_head_statistics = lambda parts: computed.append(1) or record(parts)
     model.learn(2 * 110 + 10, log_interval=1)  # two episodes end: two dumps
     assert len(capture.dumps) == 2
+    assert len(computed) == 2 < model._n_updates  # computed per dump, not per update
     for logged in capture.dumps:
         for key in (
             "train/loss",

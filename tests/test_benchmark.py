@@ -28,8 +28,13 @@ def test_runs_resume_and_report(tmp_path):
     # An unfinished run without its checkpoint restarts, and its old rows are replaced, not mixed in.
     run(RunSpec("naf", "sb3_bnaf/Pendulum-v0", 0, episodes=2, eval_every=2), csv_path, runs)
     shutil.rmtree(runs / "naf")
+    text = csv_path.read_text().splitlines()
+    stale = next(i for i, line in enumerate(text) if line.startswith("naf,") and ",2," in line)
+    text[stale] = "naf,sb3_bnaf/Pendulum-v0,0,2,123.000000"  # a marker: the restart must drop this row
+    csv_path.write_text("\n".join(text) + "\n")
     run(RunSpec("naf", "sb3_bnaf/Pendulum-v0", 0, episodes=4, eval_every=2), csv_path, runs)
-    assert [r["episode"] for r in read_rows(csv_path) if r["algo"] == "naf"] == [0, 2, 4]
+    naf_rows = [r for r in read_rows(csv_path) if r["algo"] == "naf"]
+    assert [r["episode"] for r in naf_rows] == [0, 2, 4] and 123.0 not in [r["greedy_return"] for r in naf_rows]
     assert [r for r in read_rows(csv_path) if r["algo"] == "rb_bnaf"] == rows
     # The pool path (one worker process) with DDPG from the Zoo's path and the project's ddpg.yml.
     run_all([RunSpec("ddpg", "sb3_bnaf/Pendulum-v0", 0, episodes=2, eval_every=2)], 1, csv_path, runs)
@@ -54,7 +59,7 @@ def test_late_median_and_targets_table():
     finals = {("sb3_bnaf/VanDerPol-v0", "rb_bnaf"): (40, [-0.06, -0.08]), ("sb3_bnaf/VanDerPol-v0", "ddpg"): (40, [-0.1])}
     (line,) = target_lines("sb3_bnaf/VanDerPol-v0", -0.03, finals)
     # Median -0.07: gap 0.04 <= 0.05, met; RB (-0.07) >= DDPG (-0.1); no GB-BNAF rows.
-    assert line == "| sb3_bnaf/VanDerPol-v0 | rb_bnaf | 0.0400 | 0.05 | yes | yes | – |"
+    assert line == "| sb3_bnaf/VanDerPol-v0 | 40 | rb_bnaf | 0.0400 | 0.05 | yes | yes | – |"
     finals["sb3_bnaf/VanDerPol-v0", "ddpg"] = (20, [-0.1])  # DDPG not as far yet: no comparison
     assert target_lines("sb3_bnaf/VanDerPol-v0", -0.03, finals)[0].endswith("| yes | – | – |")
 

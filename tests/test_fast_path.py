@@ -16,6 +16,7 @@ from torch import nn
 import sb3_bnaf  # noqa: F401
 from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF
 from sb3_bnaf.common.numerics import flush_denormals, flushing_denormals
+from sb3_bnaf.naf.naf import compiled_bellman_loss
 
 
 def tanh_box(nu, low, high):
@@ -101,6 +102,8 @@ def test_same_first_updates_as_the_plain_training_step(algo, torch_compile):
         torch_compile=torch_compile,
         policy_kwargs=dict(net_arch=[32, 16]),
     )
+    # The compiled path is really the one trained with (one compiled function per process).
+    assert (model._loss_function is compiled_bellman_loss()) is torch_compile
     model.learn(40)  # fills the buffer; a few updates happen, which is fine: we start from here
     reference = copy.deepcopy(model.policy)
     reference_target = copy.deepcopy(model.policy.q_net_target)
@@ -158,9 +161,18 @@ def test_adam_moments_of_dead_units_stick_at_a_subnormal_unless_flushed():
     assert not flushing_denormals()  # restored
 
 
-def test_training_leaves_the_flush_mode_as_it_was():
+def test_training_flushes_during_the_update_and_leaves_the_mode_as_it_was():
     model = BNAF("MlpPolicy", "sb3_bnaf/VanDerPol-v0", seed=0, batch_size=16, policy_kwargs=dict(net_arch=[8]))
+    modes = []
+    step = model.policy.optimizer.step
+
+    def recording_step(*args, **kwargs):
+        modes.append(flushing_denormals())
+        return step(*args, **kwargs)
+
+    model.policy.optimizer.step = recording_step
     model.learn(40)
+    assert len(modes) == 40 - 16 and all(modes)  # every update (after learning_starts) ran flushed
     assert not flushing_denormals()
     th.set_flush_denormal(True)
     try:

@@ -24,11 +24,11 @@ def flush_denormals() -> Iterator[None]:
 
     Why: Adam's first moment of a parameter whose gradient is exactly zero (e.g. the weights of a
     dead ReLU unit) decays by beta1 each step into the subnormal range, and there it sticks: with
-    round-to-nearest, 0.9 times a subnormal of fewer than 5 ulps rounds back to itself. Arithmetic on
-    subnormals is about ten times slower on x86, and measured on a 2-core Xeon it made the fused
-    Adam step of a 256-128 NAF four times slower after a few hundred updates
-    (``benchmarks/results/denormals.txt``). Values below 1.2e-38 carry no information for these
-    networks; flushing them to zero changes nothing else. The mode is per thread: with several
+    round-to-nearest, 0.9 times a subnormal of fewer than 5 ulps rounds back to itself.
+    Arithmetic on subnormals is slow on x86: measured on a 2-core Xeon, after 2000 BNAF updates a
+    fifth of Adam's first moments were subnormal and the fused Adam step took 6.9 times as long
+    (``benchmarks/denormals.py``, ``benchmarks/results/denormals.txt``). Values below 1.2e-38
+    carry no information for these networks; flushing them to zero changes nothing else. The mode is per thread: with several
     torch threads only the calling thread's share of a kernel is covered.
     """
     was_on = flushing_denormals()

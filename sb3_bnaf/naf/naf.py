@@ -17,7 +17,6 @@ from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, ReplayBufferSamples, Schedule
-from stable_baselines3.common.utils import get_device
 from stable_baselines3.common.vec_env import VecEnv
 from torch.nn import functional as F
 
@@ -85,8 +84,8 @@ class NAF(OffPolicyAlgorithm):
     :param n_steps: n-step returns (1 by default)
     :param loss: ``"mse"`` (default) or ``"huber"``
     :param max_grad_norm: clip the gradient norm to this value (None: no clipping)
-    :param torch_compile: compile the loss with ``torch.compile`` (about twice as fast a training step on
-        CPU, after a compilation of about 30 s on the first update; needs a C++ compiler)
+    :param torch_compile: compile the loss with ``torch.compile`` (measured 1.1-1.5x the steps/s of the eager
+        path on CPU, least for GB-BNAF; the first update of a process compiles for 8-30 s; needs a C++ compiler)
     :param stats_window_size: window for the rollout statistics
     :param tensorboard_log: the log location for tensorboard (if None, no logging)
     :param policy_kwargs: additional arguments for the policy (``net_arch``, ``squash``, ...)
@@ -139,8 +138,6 @@ class NAF(OffPolicyAlgorithm):
             raise ValueError(f"loss must be one of {LOSSES}, got {loss!r}")
         if max_grad_norm is not None and not max_grad_norm > 0:
             raise ValueError(f"max_grad_norm must be > 0 or None, got {max_grad_norm!r}")
-        if torch_compile and get_device(device).type == "cpu" and shutil.which(os.environ.get("CXX", "g++")) is None:
-            raise ValueError("torch_compile=True needs a C++ compiler for torch.compile on the CPU (g++, or the one in $CXX)")
         if learning_starts is None:
             learning_starts = int(batch_size)
         super().__init__(
@@ -184,6 +181,9 @@ class NAF(OffPolicyAlgorithm):
         return OffPolicyAlgorithm._wrap_env(env, verbose, monitor_wrapper)
 
     def _setup_model(self) -> None:
+        # Here, not in __init__, so that load() of a model saved with torch_compile=True checks too.
+        if self.torch_compile and self.device.type == "cpu" and shutil.which(os.environ.get("CXX", "g++")) is None:
+            raise ValueError("torch_compile=True needs a C++ compiler for torch.compile on the CPU (g++, or the one in $CXX)")
         self._fill_in_problem()
         super()._setup_model()
         self.q_net = self.policy.q_net
