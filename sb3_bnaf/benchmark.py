@@ -16,7 +16,8 @@ whose final row is in the CSV counts as finished even where its checkpoints are 
 machine); an unfinished one without its checkpoint restarts and its rows are replaced.
 
 Variants for tuning go through the same path: ``--hyperparams learning_rate:"'lin_1e-3'"`` overrides
-the files as the Zoo's flag does (write them to their own ``--csv`` and ``--runs-dir``), and
+the files as the Zoo's flag does, ``--conf-file hyperparams/tuned/gb_bnaf.yml`` reads another file
+(write both to their own ``--csv`` and ``--runs-dir``), and
 ``--torch-compile`` compiles the NAF family's loss (faster; the same settings).
 """
 
@@ -67,6 +68,8 @@ class RunSpec:
     eval_every: int
     #: Hyperparameters that replace those of ``hyperparams/<algo>.yml`` (as the Zoo's ``--hyperparams``).
     overrides: tuple[tuple[str, Any], ...] = ()
+    #: Another hyperparameter file instead of ``hyperparams/<algo>.yml`` (as the Zoo's ``--conf-file``).
+    config: str | None = None
 
     @property
     def name(self) -> str:
@@ -161,6 +164,7 @@ def _build_model(spec: RunSpec, run_dir: Path) -> Any:
         n_timesteps=steps,
         eval_freq=-1,
         hyperparams=dict(spec.overrides) or None,
+        config=spec.config,
         seed=spec.seed,
         verbose=0,
         device="cpu",
@@ -476,6 +480,12 @@ def main(argv: list[str] | None = None) -> None:
         "give such runs their own --csv and --runs-dir",
     )
     parser.add_argument(
+        "--conf-file",
+        default=None,
+        help="read the hyperparameters of every selected algorithm from this file instead of hyperparams/<algo>.yml "
+        "(e.g. hyperparams/tuned/gb_bnaf.yml); give such runs their own --csv and --runs-dir",
+    )
+    parser.add_argument(
         "--torch-compile", action="store_true", help="train the NAF family with torch_compile=True (DDPG is unchanged)"
     )
     parser.add_argument("--csv", type=Path, default=DEFAULT_CSV)
@@ -500,8 +510,10 @@ def main(argv: list[str] | None = None) -> None:
             parser.error(f"--envs: unknown environment {env_id!r}; choose from {', '.join(PAPER_ENVS)}")
     if args.workers < 1 or args.episodes < 1 or args.eval_every < 1:
         parser.error("--workers, --episodes and --eval-every must be >= 1")
-    if args.hyperparams and (args.csv == DEFAULT_CSV or args.runs_dir == DEFAULT_RUNS):
-        parser.error("--hyperparams runs are another experiment: give them their own --csv and --runs-dir")
+    if (args.hyperparams or args.conf_file) and (args.csv == DEFAULT_CSV or args.runs_dir == DEFAULT_RUNS):
+        parser.error("--hyperparams and --conf-file runs are another experiment: give them their own --csv and --runs-dir")
+    if args.conf_file is not None and not Path(args.conf_file).is_file():
+        parser.error(f"--conf-file: no such file {args.conf_file!r}")
     seeds = [int(s) for s in args.seeds.split(",")]
 
     # Seed-major order: a partial benchmark has every (algorithm, problem) pair at the lower seeds.
@@ -509,7 +521,12 @@ def main(argv: list[str] | None = None) -> None:
         compile_flag = {"torch_compile": True} if args.torch_compile and algo != "ddpg" else {}
         return tuple(sorted({**args.hyperparams, **compile_flag}.items()))
 
-    specs = [RunSpec(a, e, s, args.episodes, args.eval_every, overrides(a)) for s in seeds for e in envs for a in algos]
+    specs = [
+        RunSpec(a, e, s, args.episodes, args.eval_every, overrides(a), args.conf_file)
+        for s in seeds
+        for e in envs
+        for a in algos
+    ]
     run_all(specs, args.workers, args.csv, args.runs_dir)
     print(report(args.csv, args.out_dir))
 

@@ -75,3 +75,22 @@ def test_report_fills_the_readme_between_its_markers(tmp_path):
     (tmp_path / "bare.md").write_text("no markers")
     with pytest.raises(ValueError, match="no <!-- benchmark-results:start -->"):
         update_readme(tmp_path / "bare.md", "| problem |")
+
+
+def test_conf_file_replaces_the_project_hyperparameters(tmp_path):
+    from sb3_bnaf.benchmark import _build_model, main
+
+    conf = tmp_path / "tuned.yml"
+    conf.write_text(
+        "sb3_bnaf/Pendulum-v0:\n  n_timesteps: 100\n  policy: 'MlpPolicy'\n  learning_rate: 0.000123\n"
+        "  batch_size: 16\n  learning_starts: 16\n  policy_kwargs: 'dict(net_arch=[8])'\n"
+    )
+    model, _ = _build_model(RunSpec("bnaf", "sb3_bnaf/Pendulum-v0", 0, 1, 1, config=str(conf)), tmp_path / "run")
+    assert (model.lr_schedule(1.0), model.batch_size, model.policy.net_arch) == (0.000123, 16, [8])
+    default, _ = _build_model(RunSpec("bnaf", "sb3_bnaf/Pendulum-v0", 0, 1, 1), tmp_path / "default")
+    assert (default.lr_schedule(1.0), default.batch_size, default.policy.net_arch) == (1e-3, 128, [256, 128])
+    # Another file is another experiment: it may not write into the paper's CSV, and the file must exist.
+    with pytest.raises(SystemExit):
+        main(["--conf-file", str(conf), "--algos", "bnaf", "--envs", "sb3_bnaf/Pendulum-v0"])
+    with pytest.raises(SystemExit):
+        main(["--conf-file", str(tmp_path / "missing.yml"), "--csv", str(tmp_path / "t.csv"), "--runs-dir", str(tmp_path)])
