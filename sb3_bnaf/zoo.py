@@ -453,6 +453,46 @@ _SAMPLERS = {
 }
 
 
+def load_study(storage: str, study_name: str) -> optuna.Study:
+    """An Optuna study from a journal file (a path ending in ``.log``, as the Zoo opens it) or an SQLAlchemy URL."""
+    if storage.endswith(".log"):
+        backend = optuna.storages.journal.JournalFileBackend(storage)
+        return optuna.load_study(study_name=study_name, storage=optuna.storages.JournalStorage(backend))
+    return optuna.load_study(study_name=study_name, storage=storage)
+
+
+def trial_entry(study: optuna.Study, algo: str, env_id: str, episodes: int, trial_id: int | None = None) -> str:
+    """A trial's settings as the YAML entry of a hyperparameter file (``hyperparams/tuned/``).
+
+    The project's entry for ``env_id`` with the trial's parameters put in by the converter (the
+    same one that the Zoo's ``train --storage ... --trial-id`` uses) and ``n_timesteps`` set to
+    ``episodes`` episodes. The noise decay stays a fraction of the training episodes, so a trial of
+    300 episodes carries over to a run of 1000. A comment names the study, the trial and its value.
+
+    :param study: The study (see :func:`load_study`).
+    :param algo: ``naf``, ``bnaf``, ``rb_bnaf`` or ``gb_bnaf``.
+    :param env_id: The environment the study tuned.
+    :param episodes: Training episodes of the entry.
+    :param trial_id: The trial; the study's best by default.
+    :return: The entry as YAML text (with its comment).
+    """
+    trial = study.best_trial if trial_id is None else study.trials[trial_id]
+    if trial.state != optuna.trial.TrialState.COMPLETE:
+        raise ValueError(f"trial {trial.number} of {study.study_name!r} is {trial.state.name}, not COMPLETE")
+    entry = dict(_file_entries(hyperparams_file(algo))[env_id])
+    converted = convert_naf_params(trial.params)
+    policy_kwargs = ", ".join(f"{key}={value!r}" for key, value in converted.pop("policy_kwargs").items())
+    entry.pop("noise_decay_episodes", None)  # replaced by the trial's fraction
+    entry.update(converted, policy_kwargs=f"dict({policy_kwargs})")
+    entry["n_timesteps"] = int(episodes) * episode_length(gym.make(env_id))
+    completed = sum(t.state == optuna.trial.TrialState.COMPLETE for t in study.trials)
+    header = (
+        f"# {env_id}: trial {trial.number} of the Optuna study {study.study_name!r}, value {trial.value:.6g} (the\n"
+        f"# greedy return at the trial's end; {completed} of {len(study.trials)} trials completed).\n"
+    )
+    return header + yaml.safe_dump({env_id: entry}, sort_keys=False)
+
+
 # =================================================================================== registration
 def register() -> None:
     """Add the four algorithms to the Zoo's algorithm, sampler and converter tables (idempotent).

@@ -35,10 +35,12 @@ from sb3_bnaf.zoo import (
     episode_length,
     hyperparams_file,
     hyperparams_folder,
+    load_study,
     sample_bnaf_params,
     sample_gb_bnaf_params,
     sample_naf_params,
     set_tuning_budget,
+    trial_entry,
 )
 
 REPO = Path(__file__).resolve().parents[1]
@@ -191,6 +193,34 @@ def test_samplers() -> None:
 
     for algo, cls in CLASSES.items():
         assert ALGOS[algo] is cls and algo in HYPERPARAMS_SAMPLER and algo in HYPERPARAMS_CONVERTER
+
+
+def test_a_trial_becomes_a_tuned_hyperparameter_file(tmp_path: Path) -> None:
+    """A study's best trial, written as a file entry, builds the model the trial trained (at another length)."""
+    storage = str(tmp_path / "study.log")
+    study = optuna.create_study(
+        study_name="s",
+        direction="maximize",
+        storage=optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(storage)),
+    )
+    params = {**_BASE_PARAMS, "squash": "clip", "create_graph": True}
+    distributions = {key: optuna.distributions.CategoricalDistribution([value]) for key, value in params.items()}
+    for value in (-2.0, -0.5, -1.0):  # trial 1 is the best
+        study.add_trial(optuna.trial.create_trial(params=params, distributions=distributions, value=value))
+    study.add_trial(optuna.trial.create_trial(state=optuna.trial.TrialState.FAIL))
+    text = trial_entry(load_study(storage, "s"), "gb_bnaf", "sb3_bnaf/VanDerPol-v0", episodes=40)
+    assert text.startswith("# sb3_bnaf/VanDerPol-v0: trial 1 of the Optuna study 's', value -0.5")
+    with pytest.raises(ValueError, match="trial 3 of 's' is FAIL"):
+        trial_entry(study, "gb_bnaf", "sb3_bnaf/VanDerPol-v0", episodes=40, trial_id=3)
+    conf = tmp_path / "tuned.yml"
+    conf.write_text(text)
+    model, _ = ExperimentManager(
+        argparse.Namespace(), "gb_bnaf", "sb3_bnaf/VanDerPol-v0", str(tmp_path), eval_freq=-1, config=str(conf)
+    ).setup_experiment()
+    assert (model.lr_schedule(1.0), model.batch_size, model.learning_starts, model.tau) == (5e-4, 64, 64, 0.02)
+    assert (model.policy.net_arch, model.policy.squash, model.policy.create_graph) == ([256, 128], "clip", True)
+    assert model.action_noise.decay_episodes == 20  # the trial's fraction 0.5 of the entry's 40 episodes
+    assert yaml.safe_load(text)["sb3_bnaf/VanDerPol-v0"]["n_timesteps"] == 40 * 110
 
 
 # ======================================================================== train / enjoy matrix
