@@ -223,6 +223,24 @@ def test_a_trial_becomes_a_tuned_hyperparameter_file(tmp_path: Path) -> None:
     assert yaml.safe_load(text)["sb3_bnaf/VanDerPol-v0"]["n_timesteps"] == 40 * 110
 
 
+@pytest.mark.parametrize("conf", sorted((hyperparams_folder() / "tuned").glob("*.yml")), ids=lambda p: p.name)
+def test_tuned_files_build_their_models(tmp_path: Path, conf: Path) -> None:
+    """Every entry of hyperparams/tuned/ is a complete Zoo entry that names its study."""
+    algo = conf.stem
+    text = conf.read_text()
+    for env_id, entry in yaml.safe_load(text).items():
+        assert f"# {env_id}: trial " in text and "of the Optuna study" in text
+        model, _ = ExperimentManager(
+            argparse.Namespace(), algo, env_id, str(tmp_path), eval_freq=-1, config=str(conf)
+        ).setup_experiment()
+        assert type(model) is ALGO_CLASSES[algo]
+        assert (model.lr_schedule(1.0), model.batch_size, model.tau) == (
+            entry["learning_rate"],
+            entry["batch_size"],
+            entry["tau"],
+        )
+
+
 # ======================================================================== train / enjoy matrix
 @pytest.mark.parametrize("env_id", PROBLEMS)
 @pytest.mark.parametrize("algo", ZOO_ALGOS)
