@@ -317,6 +317,24 @@ def run_all(specs: list[RunSpec], workers: int, csv_path: Path, runs_root: Path)
 
 
 # ================================================================================ report
+def furthest_runs(rows: list[dict[str, Any]]) -> tuple[list[dict[str, Any]], list[str]]:
+    """The rows of the seeds that reached their (env, algo)'s furthest episode, and the others' names.
+
+    A seed still in progress would hold the whole table and figure back at its episode; it is left
+    out until it catches up, and named (``algo env seed N at episode E``).
+    """
+    reached: dict[tuple[str, str, int], int] = {}
+    for r in rows:
+        key = (r["env"], r["algo"], r["seed"])
+        reached[key] = max(reached.get(key, 0), r["episode"])
+    furthest: dict[tuple[str, str], int] = {}
+    for (env, algo, _), episode in reached.items():
+        furthest[env, algo] = max(furthest.get((env, algo), 0), episode)
+    behind = {key for key, episode in reached.items() if episode < furthest[key[:2]]}
+    names = [f"{algo} {env} seed {seed} at episode {reached[env, algo, seed]}" for env, algo, seed in sorted(behind)]
+    return [r for r in rows if (r["env"], r["algo"], r["seed"]) not in behind], names
+
+
 def final_returns(rows: list[dict[str, Any]]) -> dict[tuple[str, str], tuple[int, list[float]]]:
     """Per (env, algo): the last episode reached by all seeds and the seeds' greedy returns there."""
     by_run: dict[tuple[str, str, int], dict[int, float]] = {}
@@ -339,7 +357,7 @@ def report(csv_path: Path = DEFAULT_CSV, out_dir: Path = Path("docs/benchmark"))
 
     from sb3_bnaf.optimal import reference_value
 
-    rows = read_rows(csv_path)
+    rows, in_progress = furthest_runs(read_rows(csv_path))
     out_dir.mkdir(parents=True, exist_ok=True)
     finals = final_returns(rows)
     colors = dict(naf="tab:gray", bnaf="tab:blue", rb_bnaf="tab:green", gb_bnaf="tab:red", ddpg="tab:orange")
@@ -349,7 +367,8 @@ def report(csv_path: Path = DEFAULT_CSV, out_dir: Path = Path("docs/benchmark"))
         f"Made by `python -m sb3_bnaf.benchmark report` from `{csv_path}`; median and [min, max] over the seeds "
         "run so far, the gap to the optimal value J* (`sb3_bnaf.optimal.reference_value`), and the authors' "
         "reported value at episode 1000 (their problems differ slightly: compare the gaps). "
-        "Episodes < 1000 mean the runs are unfinished.",
+        "Episodes < 1000 mean the runs are unfinished. A seed behind the others of its problem and algorithm "
+        "is left out until it catches up" + (": " + "; ".join(in_progress) + "." if in_progress else " (none now)."),
         "",
         f"'late median' is the median over seeds of each seed's median over its last {LATE_EVALUATIONS} "
         "evaluations: the greedy return swings from one evaluation to the next, and it shows where a run has settled.",

@@ -7,7 +7,18 @@ import shutil
 
 import pytest
 
-from sb3_bnaf.benchmark import RunSpec, late_median, read_rows, report, run, run_all, target_lines, update_readme
+from sb3_bnaf.benchmark import (
+    RunSpec,
+    final_returns,
+    furthest_runs,
+    late_median,
+    read_rows,
+    report,
+    run,
+    run_all,
+    target_lines,
+    update_readme,
+)
 
 
 def test_runs_resume_and_report(tmp_path):
@@ -62,6 +73,21 @@ def test_late_median_and_targets_table():
     assert line == "| sb3_bnaf/VanDerPol-v0 | 40 | rb_bnaf | 0.0400 | 0.05 | yes | yes | – |"
     finals["sb3_bnaf/VanDerPol-v0", "ddpg"] = (20, [-0.1])  # DDPG not as far yet: no comparison
     assert target_lines("sb3_bnaf/VanDerPol-v0", -0.03, finals)[0].endswith("| yes | – | – |")
+
+
+def test_a_seed_in_progress_is_left_out_until_it_catches_up():
+    rows = [
+        dict(algo="bnaf", env="sb3_bnaf/VanDerPol-v0", seed=s, episode=e, greedy_return=-float(s + 1))
+        for s, last in ((0, 40), (1, 40), (2, 20))
+        for e in range(0, last + 1, 20)
+    ]
+    kept, in_progress = furthest_runs(rows)
+    assert in_progress == ["bnaf sb3_bnaf/VanDerPol-v0 seed 2 at episode 20"]
+    assert {r["seed"] for r in kept} == {0, 1}
+    # The final table is at episode 40 over the two seeds there, not held back at seed 2's episode 20.
+    assert final_returns(kept) == {("sb3_bnaf/VanDerPol-v0", "bnaf"): (40, [-1.0, -2.0])}
+    assert final_returns(rows)[("sb3_bnaf/VanDerPol-v0", "bnaf")][0] == 20
+    assert furthest_runs(kept) == (kept, [])
 
 
 def test_report_fills_the_readme_between_its_markers(tmp_path):
