@@ -16,8 +16,8 @@ whose final row is in the CSV counts as finished even where its checkpoints are 
 machine); an unfinished one without its checkpoint restarts and its rows are replaced.
 
 Variants for tuning go through the same path: ``--hyperparams learning_rate:"'lin_1e-3'"`` overrides
-the files as the Zoo's flag does, ``--conf-file hyperparams/tuned/gb_bnaf.yml`` reads another file
-(write both to their own ``--csv`` and ``--runs-dir``), and
+the files as the Zoo's flag does, ``--conf-file hyperparams/tuned/rb_bnaf.yml`` reads another file
+(write both to their own ``--csv`` and ``--runs-dir``; their report goes beside that CSV), and
 ``--torch-compile`` compiles the NAF family's loss (faster; the same settings).
 """
 
@@ -48,6 +48,7 @@ PAPER_ALGOS = ("naf", "bnaf", "rb_bnaf", "gb_bnaf", "ddpg")
 CSV_FIELDS = ("algo", "env", "seed", "episode", "greedy_return")
 DEFAULT_CSV = Path("benchmarks/results/paper.csv")
 DEFAULT_RUNS = Path("benchmarks/runs")
+DEFAULT_OUT_DIR = Path("docs/benchmark")
 #: The authors' reported returns at episode 1000 (NOTES.md: their README figure, 10 seeds).
 AUTHORS_RESULTS: dict[str, dict[str, float]] = {
     "sb3_bnaf/VanDerPol-v0": {"naf": -1.65, "bnaf": -0.30, "rb_bnaf": -0.20, "gb_bnaf": -0.57, "ddpg": -0.80},
@@ -348,7 +349,7 @@ def final_returns(rows: list[dict[str, Any]]) -> dict[tuple[str, str], tuple[int
     return out
 
 
-def report(csv_path: Path = DEFAULT_CSV, out_dir: Path = Path("docs/benchmark")) -> str:
+def report(csv_path: Path = DEFAULT_CSV, out_dir: Path = DEFAULT_OUT_DIR) -> str:
     """Figure-1-style plots per problem and ``RESULTS.md`` from the CSV; returns the markdown table."""
     import matplotlib
 
@@ -481,6 +482,21 @@ def update_readme(readme: Path, report_text: str) -> None:
 
 
 # =================================================================================== CLI
+def _check_conf_file(parser: argparse.ArgumentParser, conf: Path, algos: list[str], envs: list[str]) -> None:
+    """A hyperparameter file is one algorithm's (as the Zoo's --conf-file): one --algos, an entry per --envs."""
+    import yaml
+
+    if not conf.is_file():
+        parser.error(f"--conf-file: no such file {str(conf)!r}")
+    if len(algos) != 1:
+        parser.error(f"--conf-file holds one algorithm's settings: select one with --algos (got {','.join(algos)})")
+    with open(conf) as file:
+        entries = yaml.safe_load(file) or {}
+    missing = [env_id for env_id in envs if env_id not in entries]
+    if missing:
+        parser.error(f"--conf-file: {conf} has no entry for {', '.join(missing)}; select its environments with --envs")
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("command", nargs="?", default="run", choices=("run", "report"))
@@ -501,19 +517,28 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument(
         "--conf-file",
         default=None,
-        help="read the hyperparameters of every selected algorithm from this file instead of hyperparams/<algo>.yml "
-        "(e.g. hyperparams/tuned/gb_bnaf.yml); give such runs their own --csv and --runs-dir",
+        help="read the hyperparameters of the (one) selected algorithm from this file instead of hyperparams/<algo>.yml "
+        "(e.g. hyperparams/tuned/rb_bnaf.yml); give such runs their own --csv and --runs-dir",
     )
     parser.add_argument(
         "--torch-compile", action="store_true", help="train the NAF family with torch_compile=True (DDPG is unchanged)"
     )
     parser.add_argument("--csv", type=Path, default=DEFAULT_CSV)
     parser.add_argument("--runs-dir", type=Path, default=DEFAULT_RUNS)
-    parser.add_argument("--out-dir", type=Path, default=Path("docs/benchmark"))
+    parser.add_argument(
+        "--out-dir",
+        type=Path,
+        default=None,
+        help="where the report goes: docs/benchmark for the paper CSV, else <csv dir>/<csv name>_report",
+    )
     parser.add_argument(
         "--readme", type=Path, default=None, help="report: also put the tables into this file between its results markers"
     )
     args = parser.parse_args(argv)
+    is_paper_csv = args.csv.resolve() == DEFAULT_CSV.resolve()
+    if args.out_dir is None:
+        # Another experiment's report must not replace the paper's figures and RESULTS.md.
+        args.out_dir = DEFAULT_OUT_DIR if is_paper_csv else args.csv.parent / f"{args.csv.stem}_report"
     if args.command == "report":
         text = report(args.csv, args.out_dir)
         if args.readme is not None:
@@ -529,10 +554,13 @@ def main(argv: list[str] | None = None) -> None:
             parser.error(f"--envs: unknown environment {env_id!r}; choose from {', '.join(PAPER_ENVS)}")
     if args.workers < 1 or args.episodes < 1 or args.eval_every < 1:
         parser.error("--workers, --episodes and --eval-every must be >= 1")
-    if (args.hyperparams or args.conf_file) and (args.csv == DEFAULT_CSV or args.runs_dir == DEFAULT_RUNS):
+    another_experiment = args.hyperparams or args.conf_file
+    if another_experiment and (is_paper_csv or args.runs_dir.resolve() == DEFAULT_RUNS.resolve()):
         parser.error("--hyperparams and --conf-file runs are another experiment: give them their own --csv and --runs-dir")
-    if args.conf_file is not None and not Path(args.conf_file).is_file():
-        parser.error(f"--conf-file: no such file {args.conf_file!r}")
+    if another_experiment and args.out_dir.resolve() == DEFAULT_OUT_DIR.resolve():
+        parser.error(f"--out-dir: {DEFAULT_OUT_DIR} holds the paper's report; give another experiment its own")
+    if args.conf_file is not None:
+        _check_conf_file(parser, Path(args.conf_file), algos, envs)
     seeds = [int(s) for s in args.seeds.split(",")]
 
     # Seed-major order: a partial benchmark has every (algorithm, problem) pair at the lower seeds.

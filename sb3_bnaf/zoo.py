@@ -55,11 +55,13 @@ __all__ = [
     "hyperparams_file",
     "hyperparams_folder",
     "initialise_rdb_storage",
+    "load_study",
     "optimal_value",
     "register",
     "sample_bnaf_params",
     "sample_gb_bnaf_params",
     "sample_naf_params",
+    "trial_entry",
 ]
 
 #: The Zoo names of this package's algorithms.
@@ -476,6 +478,8 @@ def trial_entry(study: optuna.Study, algo: str, env_id: str, episodes: int, tria
     :param trial_id: The trial; the study's best by default.
     :return: The entry as YAML text (with its comment).
     """
+    if trial_id is not None and not 0 <= trial_id < len(study.trials):
+        raise ValueError(f"trial_id must be in [0, {len(study.trials) - 1}] for {study.study_name!r}, got {trial_id}")
     trial = study.best_trial if trial_id is None else study.trials[trial_id]
     if trial.state != optuna.trial.TrialState.COMPLETE:
         raise ValueError(f"trial {trial.number} of {study.study_name!r} is {trial.state.name}, not COMPLETE")
@@ -484,7 +488,7 @@ def trial_entry(study: optuna.Study, algo: str, env_id: str, episodes: int, tria
     policy_kwargs = ", ".join(f"{key}={value!r}" for key, value in converted.pop("policy_kwargs").items())
     entry.pop("noise_decay_episodes", None)  # replaced by the trial's fraction
     entry.update(converted, policy_kwargs=f"dict({policy_kwargs})")
-    entry["n_timesteps"] = int(episodes) * episode_length(gym.make(env_id))
+    entry["n_timesteps"] = int(episodes) * episode_length(env_id)
     completed = sum(t.state == optuna.trial.TrialState.COMPLETE for t in study.trials)
     header = (
         f"# {env_id}: trial {trial.number} of the Optuna study {study.study_name!r}, value {trial.value:.6g} (the\n"

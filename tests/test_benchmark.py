@@ -103,7 +103,7 @@ def test_report_fills_the_readme_between_its_markers(tmp_path):
         update_readme(tmp_path / "bare.md", "| problem |")
 
 
-def test_conf_file_replaces_the_project_hyperparameters(tmp_path):
+def test_conf_file_replaces_the_project_hyperparameters(tmp_path, monkeypatch, capsys):
     from sb3_bnaf.benchmark import _build_model, main
 
     conf = tmp_path / "tuned.yml"
@@ -115,8 +115,32 @@ def test_conf_file_replaces_the_project_hyperparameters(tmp_path):
     assert (model.lr_schedule(1.0), model.batch_size, model.policy.net_arch) == (0.000123, 16, [8])
     default, _ = _build_model(RunSpec("bnaf", "sb3_bnaf/Pendulum-v0", 0, 1, 1), tmp_path / "default")
     assert (default.lr_schedule(1.0), default.batch_size, default.policy.net_arch) == (1e-3, 128, [256, 128])
-    # Another file is another experiment: it may not write into the paper's CSV, and the file must exist.
-    with pytest.raises(SystemExit):
-        main(["--conf-file", str(conf), "--algos", "bnaf", "--envs", "sb3_bnaf/Pendulum-v0"])
-    with pytest.raises(SystemExit):
-        main(["--conf-file", str(tmp_path / "missing.yml"), "--csv", str(tmp_path / "t.csv"), "--runs-dir", str(tmp_path)])
+    # Another file is another experiment: not into the paper's CSV, runs or report; one algorithm; entries for the envs.
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr("sb3_bnaf.benchmark.run_all", lambda *args: pytest.fail("a refused command started training"))
+    own = ["--csv", "t.csv", "--runs-dir", "runs"]
+    refusals = {
+        "give them their own --csv and --runs-dir": [
+            "--conf-file",
+            str(conf),
+            "--algos",
+            "bnaf",
+            "--envs",
+            "sb3_bnaf/Pendulum-v0",
+        ],
+        "holds the paper's report": [*own, "--out-dir", "docs/benchmark", "--conf-file", str(conf), "--algos", "bnaf"],
+        "no such file": [*own, "--conf-file", str(tmp_path / "missing.yml"), "--algos", "bnaf"],
+        "select one with --algos": [*own, "--conf-file", str(conf), "--envs", "sb3_bnaf/Pendulum-v0"],
+        "has no entry for sb3_bnaf/VanDerPol-v0": [*own, "--conf-file", str(conf), "--algos", "bnaf"],
+    }
+    for message, argv in refusals.items():
+        with pytest.raises(SystemExit):
+            main(argv)
+        assert message in capsys.readouterr().err, message
+    # Accepted: the runs carry the file, and the report goes beside the experiment's CSV.
+    calls = {}
+    monkeypatch.setattr("sb3_bnaf.benchmark.run_all", lambda specs, *args: calls.setdefault("specs", specs))
+    monkeypatch.setattr("sb3_bnaf.benchmark.report", lambda csv_path, out_dir: calls.setdefault("out_dir", out_dir) and "")
+    main([*own, "--conf-file", str(conf), "--algos", "bnaf", "--envs", "sb3_bnaf/Pendulum-v0", "--seeds", "0,1"])
+    assert [(spec.algo, spec.seed, spec.config) for spec in calls["specs"]] == [("bnaf", 0, str(conf)), ("bnaf", 1, str(conf))]
+    assert calls["out_dir"].resolve() == (tmp_path / "t_report").resolve()

@@ -37,7 +37,9 @@ def test_non_editable_install_finds_the_hyperparameter_files(tmp_path: Path) -> 
     for algo in ALGOS:
         assert not (installed / f"{algo}.yml").is_symlink()
         assert (installed / f"{algo}.yml").read_text() == (REPO / "hyperparams" / f"{algo}.yml").read_text()
-    for tuned in (REPO / "hyperparams" / "tuned").glob("*.yml"):  # the Optuna-tuned files ship too (not the studies)
+    tuned_files = list((REPO / "hyperparams" / "tuned").glob("*.yml"))
+    assert tuned_files
+    for tuned in tuned_files:  # the Optuna-tuned files ship too (not the studies)
         assert (installed / "tuned" / tuned.name).read_text() == tuned.read_text()
     assert not (installed / "tuned" / "studies").exists()
 

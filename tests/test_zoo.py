@@ -210,8 +210,12 @@ def test_a_trial_becomes_a_tuned_hyperparameter_file(tmp_path: Path) -> None:
     study.add_trial(optuna.trial.create_trial(state=optuna.trial.TrialState.FAIL))
     text = trial_entry(load_study(storage, "s"), "gb_bnaf", "sb3_bnaf/VanDerPol-v0", episodes=40)
     assert text.startswith("# sb3_bnaf/VanDerPol-v0: trial 1 of the Optuna study 's', value -0.5")
+    assert "3 of 4 trials completed" in text
+    assert "noise_decay_episodes" not in text  # the file's 1000 episodes would contradict the trial's fraction
     with pytest.raises(ValueError, match="trial 3 of 's' is FAIL"):
         trial_entry(study, "gb_bnaf", "sb3_bnaf/VanDerPol-v0", episodes=40, trial_id=3)
+    with pytest.raises(ValueError, match=r"trial_id must be in \[0, 3\]"):
+        trial_entry(study, "gb_bnaf", "sb3_bnaf/VanDerPol-v0", episodes=40, trial_id=-1)
     conf = tmp_path / "tuned.yml"
     conf.write_text(text)
     model, _ = ExperimentManager(
@@ -223,7 +227,14 @@ def test_a_trial_becomes_a_tuned_hyperparameter_file(tmp_path: Path) -> None:
     assert yaml.safe_load(text)["sb3_bnaf/VanDerPol-v0"]["n_timesteps"] == 40 * 110
 
 
-@pytest.mark.parametrize("conf", sorted((hyperparams_folder() / "tuned").glob("*.yml")), ids=lambda p: p.name)
+TUNED_FILES = sorted((hyperparams_folder() / "tuned").glob("*.yml"))
+
+
+def test_the_tuned_settings_are_there() -> None:
+    assert [path.name for path in TUNED_FILES] == ["rb_bnaf.yml"]  # keeps the test below from running on nothing
+
+
+@pytest.mark.parametrize("conf", TUNED_FILES, ids=lambda p: p.name)
 def test_tuned_files_build_their_models(tmp_path: Path, conf: Path) -> None:
     """Every entry of hyperparams/tuned/ is a complete Zoo entry that names its study."""
     algo = conf.stem
