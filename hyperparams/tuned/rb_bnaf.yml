@@ -8,9 +8,10 @@
 # The entry below was written by
 #   python benchmarks/tuned_file.py --storage hyperparams/tuned/studies/rb_bnaf_vanderpol.log \
 #       --study-name rb_bnaf_vanderpol --algo rb_bnaf --env sb3_bnaf/VanDerPol-v0 --episodes 1000
-# Checked at 1000 episodes (docs/benchmark/TUNING.md, benchmarks/results/tuning/rb_bnaf_tuned.csv). Final
-# greedy returns on seeds 0, 1, 2 were -0.057, -0.550 and -0.345 (median -0.345). The authors' settings
-# gave -0.755 and -0.462 on seeds 0 and 1 (median -0.609). Better, but still 0.31 from J* = -0.0335.
+# Checked at 1000 episodes (docs/benchmark/TUNING.md §4D, benchmarks/results/tuning/rb_bnaf_tuned.csv).
+# Final greedy returns on seeds 0, 1, 2: -0.057, -0.550, -0.345 (median -0.345). The authors' settings
+# gave -0.755, -0.462, -0.278 (median -0.462). That is better on the median, but only on seed 0 of the
+# three seeds, and still 0.31 from J* = -0.0335.
 # sb3_bnaf/VanDerPol-v0: trial 8 of the Optuna study 'rb_bnaf_vanderpol', value -0.295353 (the
 # greedy return at the trial's end; 14 of 20 trials completed).
 sb3_bnaf/VanDerPol-v0:
