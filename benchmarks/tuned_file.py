@@ -10,14 +10,14 @@ from __future__ import annotations
 
 import argparse
 
-from sb3_bnaf.zoo import load_study, register, trial_entry
+from sb3_bnaf.zoo import ALGO_CLASSES, load_study, register, trial_entry
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--storage", required=True, help="a journal file (*.log) or an SQLAlchemy URL")
     parser.add_argument("--study-name", required=True)
-    parser.add_argument("--algo", required=True, choices=("naf", "bnaf", "rb_bnaf", "gb_bnaf"))
+    parser.add_argument("--algo", required=True, choices=sorted(ALGO_CLASSES))
     parser.add_argument("--env", required=True)
     parser.add_argument("--episodes", type=int, default=1000)
     parser.add_argument("--trial-id", type=int, default=None, help="default: the study's best trial")

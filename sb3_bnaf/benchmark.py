@@ -484,14 +484,13 @@ def update_readme(readme: Path, report_text: str) -> None:
 # =================================================================================== CLI
 def _check_conf_file(parser: argparse.ArgumentParser, conf: Path, algos: list[str], envs: list[str]) -> None:
     """A hyperparameter file is one algorithm's (as the Zoo's --conf-file): one --algos, an entry per --envs."""
-    import yaml
+    from sb3_bnaf.zoo import _file_entries
 
     if not conf.is_file():
         parser.error(f"--conf-file: no such file {str(conf)!r}")
     if len(algos) != 1:
         parser.error(f"--conf-file holds one algorithm's settings: select one with --algos (got {','.join(algos)})")
-    with open(conf) as file:
-        entries = yaml.safe_load(file) or {}
+    entries = _file_entries(conf)
     missing = [env_id for env_id in envs if env_id not in entries]
     if missing:
         parser.error(f"--conf-file: {conf} has no entry for {', '.join(missing)}; select its environments with --envs")
