@@ -2,10 +2,14 @@
 
     python benchmarks/inspect_run.py benchmarks/runs/bnaf/sb3_bnaf-Pendulum-v0_seed0 [more run dirs]
 
-For each run directory of ``python -m sb3_bnaf.benchmark`` (its ``model.zip``), plays the greedy
-episode and prints: the return, the fraction of steps whose greedy action is within 1 % of the
-box's half-range of a bound, and how far the centre mu~ lies outside the box (in half-ranges;
-for NAF the centre is the greedy action and never leaves it).
+For each run directory of ``python -m sb3_bnaf.benchmark`` (its ``model.zip``; NAF-family runs
+only, DDPG has no centre), plays the greedy episode and prints: the return, the fraction of steps
+whose greedy action is within 1 % of the box's half-range of a bound, and how far the centre mu~
+lies outside the box (in half-ranges; for NAF the centre is the greedy action and never leaves it).
+
+Before the runs of each problem it prints the same saturation for the problem's optimal controls
+(``sb3_bnaf.optimal.solve`` at its defaults, row ``optimal``), the yardstick: a greedy policy that
+saturates where the optimal control does not cannot reach J*.
 """
 
 from __future__ import annotations
@@ -19,22 +23,33 @@ import numpy as np
 import torch as th
 
 import sb3_bnaf  # noqa: F401  (registers the environments)
+from sb3_bnaf.optimal import solve
 from sb3_bnaf.zoo import ALGO_CLASSES
+
+SATURATION_TOLERANCE = 0.01  # of the half-range
+
+
+def env_id_of(run_dir: Path) -> str:
+    return "sb3_bnaf/" + run_dir.name.split("_seed")[0].split("-", 1)[1]
+
+
+def saturated(actions: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Per step, whether any action component is within the tolerance of a bound of U."""
+    half = (high - low) / 2
+    return np.any(np.minimum(actions - low, high - actions) < SATURATION_TOLERANCE * half, axis=-1)
 
 
 def inspect(run_dir: Path) -> dict[str, float]:
-    algo, name = run_dir.parent.name, run_dir.name
-    env_id = "sb3_bnaf/" + name.split("_seed")[0].split("-", 1)[1]
-    model = ALGO_CLASSES[algo].load(run_dir / "model.zip", device="cpu")
-    env = gym.make(env_id)
+    model = ALGO_CLASSES[run_dir.parent.name].load(run_dir / "model.zip", device="cpu")
+    env = gym.make(env_id_of(run_dir))
     low, high = env.action_space.low, env.action_space.high
     centre, half = (low + high) / 2, (high - low) / 2
     obs, _ = env.reset()
-    total, done, saturated, outside = 0.0, False, [], []
+    total, done, greedy_actions, outside = 0.0, False, [], []
     while not done:
         parts = model.policy.parts(th.as_tensor(obs[None], dtype=th.float32))
         greedy, mu_tilde = parts.greedy[0].detach().numpy(), parts.centre[0].detach().numpy()
-        saturated.append(bool(np.any(np.minimum(greedy - low, high - greedy) < 0.01 * half)))
+        greedy_actions.append(greedy)
         outside.append(float(np.max(np.abs(mu_tilde - centre) / half)))
         obs, reward, terminated, truncated, _ = env.step(greedy)
         total += float(reward)
@@ -43,24 +58,38 @@ def inspect(run_dir: Path) -> dict[str, float]:
     return dict(
         episode=meta["episode"],
         greedy_return=total,
-        saturated_fraction=float(np.mean(saturated)),
+        saturated_fraction=float(np.mean(saturated(np.array(greedy_actions), low, high))),
         centre_max_half_ranges=float(np.max(outside)),
         centre_median_half_ranges=float(np.median(outside)),
     )
+
+
+def optimal_saturation(env_id: str) -> tuple[float, float]:
+    """J* as found by ``solve`` now, and the fraction of its steps whose control is at a bound."""
+    solution = solve(env_id)
+    space = gym.make(env_id).action_space
+    return solution.value, float(np.mean(saturated(solution.controls, space.low, space.high)))
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("runs", nargs="+", type=Path)
     args = parser.parse_args()
+    unknown = [str(run) for run in args.runs if run.parent.name not in ALGO_CLASSES or run.parent.name == "ddpg"]
+    if unknown:
+        parser.error(f"not a NAF-family run directory (<runs>/<naf|bnaf|rb_bnaf|gb_bnaf>/<env>_seed<N>): {', '.join(unknown)}")
     print("| run | episode | greedy return | steps saturated | max abs(mu~ - c)/s | median abs(mu~ - c)/s |")
     print("|---|---|---|---|---|---|")
-    for run_dir in args.runs:
-        r = inspect(run_dir)
-        print(
-            f"| {run_dir.parent.name}/{run_dir.name} | {r['episode']} | {r['greedy_return']:.4f} | "
-            f"{r['saturated_fraction']:.0%} | {r['centre_max_half_ranges']:.2f} | {r['centre_median_half_ranges']:.2f} |"
-        )
+    for env_id in dict.fromkeys(env_id_of(run) for run in args.runs):
+        value, fraction = optimal_saturation(env_id)
+        print(f"| optimal {env_id} | - | {value:.4f} | {fraction:.0%} | - | - |")
+        for run_dir in (run for run in args.runs if env_id_of(run) == env_id):
+            r = inspect(run_dir)
+            print(
+                f"| {run_dir.parent.name}/{run_dir.name} | {r['episode']} | {r['greedy_return']:.4f} | "
+                f"{r['saturated_fraction']:.0%} | {r['centre_max_half_ranges']:.2f} | {r['centre_median_half_ranges']:.2f} |",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":
