@@ -2,10 +2,14 @@
 
     python benchmarks/inspect_run.py benchmarks/runs/bnaf/sb3_bnaf-Pendulum-v0_seed0 [more run dirs]
 
-For each run directory of ``python -m sb3_bnaf.benchmark`` (its ``model.zip``; NAF-family runs
-only, DDPG has no centre), plays the greedy episode and prints: the return, the fraction of steps
-whose greedy action is within 1 % of the box's half-range of a bound, and how far the centre mu~
-lies outside the box (in half-ranges; for NAF the centre is the greedy action and never leaves it).
+For each run directory of ``python -m sb3_bnaf.benchmark`` (its ``model.zip``), plays the greedy
+episode and prints: the return, the fraction of steps whose greedy action is within 1 % of the
+box's half-range of a bound, and how far the centre mu~ lies outside the box (in half-ranges; for
+NAF the centre is the greedy action and never leaves it; DDPG has no centre).
+It also prints the critic's value of the initial state z, V(z) = max_u Q(z, u) (DDPG: Q(z, pi(z))),
+against the return the greedy policy actually gets from z. Every reward of these problems is <= 0,
+so V(z) > 0 is over-optimism by construction; V(z) close to the return means a critic that is right
+about a policy that is not optimal.
 
 Before the runs of each problem it prints the same saturation for the problem's optimal controls
 (``sb3_bnaf.optimal.solve`` at its defaults, row ``optimal``), the yardstick: a greedy policy that
@@ -17,16 +21,19 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 import torch as th
+from stable_baselines3 import DDPG
 
 import sb3_bnaf  # noqa: F401  (registers the environments)
 from sb3_bnaf.optimal import solve
 from sb3_bnaf.zoo import ALGO_CLASSES
 
 SATURATION_TOLERANCE = 0.01  # of the half-range
+MODEL_CLASSES: dict[str, type] = {**ALGO_CLASSES, "ddpg": DDPG}
 
 
 def env_id_of(run_dir: Path) -> str:
@@ -39,18 +46,30 @@ def saturated(actions: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndar
     return np.any(np.minimum(actions - low, high - actions) < SATURATION_TOLERANCE * half, axis=-1)
 
 
+def greedy_step(model: Any, obs: np.ndarray) -> tuple[np.ndarray, float, np.ndarray | None]:
+    """The greedy action, the critic's value of ``obs`` and (NAF family) the centre mu~."""
+    obs_tensor = th.as_tensor(obs[None], dtype=th.float32)
+    if isinstance(model, DDPG):
+        with th.no_grad():
+            scaled_action = model.actor(obs_tensor)
+            value = float(model.critic(obs_tensor, scaled_action)[0][0, 0])
+        return model.policy.unscale_action(scaled_action[0].numpy()), value, None
+    parts = model.policy.parts(obs_tensor)
+    return parts.greedy[0].detach().numpy(), float(parts.value[0].detach()), parts.centre[0].detach().numpy()
+
+
 def inspect(run_dir: Path) -> dict[str, float]:
-    model = ALGO_CLASSES[run_dir.parent.name].load(run_dir / "model.zip", device="cpu")
+    model = MODEL_CLASSES[run_dir.parent.name].load(run_dir / "model.zip", device="cpu")
     env = gym.make(env_id_of(run_dir))
     low, high = env.action_space.low, env.action_space.high
     centre, half = (low + high) / 2, (high - low) / 2
     obs, _ = env.reset()
-    total, done, greedy_actions, outside = 0.0, False, [], []
+    total, done, greedy_actions, outside, initial_value = 0.0, False, [], [], None
     while not done:
-        parts = model.policy.parts(th.as_tensor(obs[None], dtype=th.float32))
-        greedy, mu_tilde = parts.greedy[0].detach().numpy(), parts.centre[0].detach().numpy()
+        greedy, value, mu_tilde = greedy_step(model, obs)
+        initial_value = value if initial_value is None else initial_value
         greedy_actions.append(greedy)
-        outside.append(float(np.max(np.abs(mu_tilde - centre) / half)))
+        outside.append(np.nan if mu_tilde is None else float(np.max(np.abs(mu_tilde - centre) / half)))
         obs, reward, terminated, truncated, _ = env.step(greedy)
         total += float(reward)
         done = terminated or truncated
@@ -58,6 +77,7 @@ def inspect(run_dir: Path) -> dict[str, float]:
     return dict(
         episode=meta["episode"],
         greedy_return=total,
+        initial_value=initial_value,
         saturated_fraction=float(np.mean(saturated(np.array(greedy_actions), low, high))),
         centre_max_half_ranges=float(np.max(outside)),
         centre_median_half_ranges=float(np.median(outside)),
@@ -74,22 +94,29 @@ def optimal_saturation(env_id: str) -> tuple[float, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("runs", nargs="+", type=Path)
+    parser.add_argument("--no-optimal", action="store_true", help="skip the optimal rows (each is a solve of 5-25 s)")
     args = parser.parse_args()
-    unknown = [str(run) for run in args.runs if run.parent.name not in ALGO_CLASSES or run.parent.name == "ddpg"]
+    unknown = [str(run) for run in args.runs if run.parent.name not in MODEL_CLASSES]
     if unknown:
-        parser.error(f"not a NAF-family run directory (<runs>/<naf|bnaf|rb_bnaf|gb_bnaf>/<env>_seed<N>): {', '.join(unknown)}")
-    print("| run | episode | greedy return | steps saturated | max abs(mu~ - c)/s | median abs(mu~ - c)/s |")
-    print("|---|---|---|---|---|---|")
+        parser.error(f"not a run directory (<runs>/<{'|'.join(MODEL_CLASSES)}>/<env>_seed<N>): {', '.join(unknown)}")
+    print("| run | episode | greedy return | V(z) | steps saturated | max abs(mu~ - c)/s | median abs(mu~ - c)/s |")
+    print("|---|---|---|---|---|---|---|")
     for env_id in dict.fromkeys(env_id_of(run) for run in args.runs):
-        value, fraction = optimal_saturation(env_id)
-        print(f"| optimal {env_id} | - | {value:.4f} | {fraction:.0%} | - | - |")
+        if not args.no_optimal:
+            value, fraction = optimal_saturation(env_id)
+            print(f"| optimal {env_id} | - | {value:.4f} | - | {fraction:.0%} | - | - |")
         for run_dir in (run for run in args.runs if env_id_of(run) == env_id):
             r = inspect(run_dir)
-            print(
-                f"| {run_dir.parent.name}/{run_dir.name} | {r['episode']} | {r['greedy_return']:.4f} | "
-                f"{r['saturated_fraction']:.0%} | {r['centre_max_half_ranges']:.2f} | {r['centre_median_half_ranges']:.2f} |",
-                flush=True,
-            )
+            cells = [
+                f"{run_dir.parent.name}/{run_dir.name}",
+                str(r["episode"]),
+                f"{r['greedy_return']:.4f}",
+                f"{r['initial_value']:.4f}",
+                f"{r['saturated_fraction']:.0%}",
+                "-" if np.isnan(r["centre_max_half_ranges"]) else f"{r['centre_max_half_ranges']:.2f}",
+                "-" if np.isnan(r["centre_median_half_ranges"]) else f"{r['centre_median_half_ranges']:.2f}",
+            ]
+            print("| " + " | ".join(cells) + " |", flush=True)
 
 
 if __name__ == "__main__":
