@@ -36,10 +36,6 @@ SATURATION_TOLERANCE = 0.01  # of the half-range
 MODEL_CLASSES: dict[str, type] = {**ALGO_CLASSES, "ddpg": DDPG}
 
 
-def env_id_of(run_dir: Path) -> str:
-    return "sb3_bnaf/" + run_dir.name.split("_seed")[0].split("-", 1)[1]
-
-
 def saturated(actions: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
     """Per step, whether any action component is within the tolerance of a bound of U."""
     half = (high - low) / 2
@@ -58,9 +54,18 @@ def greedy_step(model: Any, obs: np.ndarray) -> tuple[np.ndarray, float, np.ndar
     return parts.greedy[0].detach().numpy(), float(parts.value[0].detach()), parts.centre[0].detach().numpy()
 
 
+CENTRE_KEYS = ("centre_max_half_ranges", "centre_median_half_ranges")
+
+
+def checkpoint_row(run_dir: Path) -> dict[str, Any]:
+    """The benchmark's last CSV row of a run (algo, env, seed, episode), from its checkpoint metadata."""
+    return json.loads((run_dir / "checkpoint.json").read_text())["row"]
+
+
 def inspect(run_dir: Path) -> dict[str, float]:
-    model = MODEL_CLASSES[run_dir.parent.name].load(run_dir / "model.zip", device="cpu")
-    env = gym.make(env_id_of(run_dir))
+    row = checkpoint_row(run_dir)
+    model = MODEL_CLASSES[row["algo"]].load(run_dir / "model.zip", device="cpu")
+    env = gym.make(row["env"])
     low, high = env.action_space.low, env.action_space.high
     centre, half = (low + high) / 2, (high - low) / 2
     obs, _ = env.reset()
@@ -73,9 +78,8 @@ def inspect(run_dir: Path) -> dict[str, float]:
         obs, reward, terminated, truncated, _ = env.step(greedy)
         total += float(reward)
         done = terminated or truncated
-    meta = json.loads((run_dir / "checkpoint.json").read_text())
     return dict(
-        episode=meta["episode"],
+        episode=row["episode"],
         greedy_return=total,
         initial_value=initial_value,
         saturated_fraction=float(np.mean(saturated(np.array(greedy_actions), low, high))),
@@ -96,16 +100,17 @@ def main() -> None:
     parser.add_argument("runs", nargs="+", type=Path)
     parser.add_argument("--no-optimal", action="store_true", help="skip the optimal rows (each is a solve of 5-25 s)")
     args = parser.parse_args()
-    unknown = [str(run) for run in args.runs if run.parent.name not in MODEL_CLASSES]
+    unknown = [str(run) for run in args.runs if not (run / "checkpoint.json").is_file() or not (run / "model.zip").is_file()]
     if unknown:
-        parser.error(f"not a run directory (<runs>/<{'|'.join(MODEL_CLASSES)}>/<env>_seed<N>): {', '.join(unknown)}")
+        parser.error(f"not a benchmark run directory (no checkpoint.json and model.zip): {', '.join(unknown)}")
+    env_ids = {run: checkpoint_row(run)["env"] for run in args.runs}
     print("| run | episode | greedy return | V(z) | steps saturated | max abs(mu~ - c)/s | median abs(mu~ - c)/s |")
     print("|---|---|---|---|---|---|---|")
-    for env_id in dict.fromkeys(env_id_of(run) for run in args.runs):
+    for env_id in dict.fromkeys(env_ids.values()):
         if not args.no_optimal:
             value, fraction = optimal_saturation(env_id)
             print(f"| optimal {env_id} | - | {value:.4f} | - | {fraction:.0%} | - | - |")
-        for run_dir in (run for run in args.runs if env_id_of(run) == env_id):
+        for run_dir in (run for run in args.runs if env_ids[run] == env_id):
             r = inspect(run_dir)
             cells = [
                 f"{run_dir.parent.name}/{run_dir.name}",
@@ -113,8 +118,7 @@ def main() -> None:
                 f"{r['greedy_return']:.4f}",
                 f"{r['initial_value']:.4f}",
                 f"{r['saturated_fraction']:.0%}",
-                "-" if np.isnan(r["centre_max_half_ranges"]) else f"{r['centre_max_half_ranges']:.2f}",
-                "-" if np.isnan(r["centre_median_half_ranges"]) else f"{r['centre_median_half_ranges']:.2f}",
+                *("-" if np.isnan(r[key]) else f"{r[key]:.2f}" for key in CENTRE_KEYS),
             ]
             print("| " + " | ".join(cells) + " |", flush=True)
 

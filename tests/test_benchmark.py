@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import csv
+import importlib.util
 import shutil
+from pathlib import Path
 
 import pytest
 
@@ -19,6 +21,15 @@ from sb3_bnaf.benchmark import (
     target_lines,
     update_readme,
 )
+
+
+def _load_script(name: str):
+    """A script of benchmarks/ (not a package) as a module."""
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def test_runs_resume_and_report(tmp_path):
@@ -53,6 +64,14 @@ def test_runs_resume_and_report(tmp_path):
         header = next(csv.reader(f))
     assert header == ["algo", "env", "seed", "episode", "greedy_return"]
     assert {(r["algo"], r["episode"]) for r in read_rows(csv_path)} >= {("ddpg", 0), ("ddpg", 2)}
+    # benchmarks/inspect_run.py replays a final checkpoint's greedy episode: it must return the CSV's last row.
+    inspect_run = _load_script("inspect_run")
+    for algo in ("naf", "ddpg"):
+        last = [r for r in read_rows(csv_path) if r["algo"] == algo][-1]
+        inspected = inspect_run.inspect(runs / RunSpec(algo, "sb3_bnaf/Pendulum-v0", 0, 4, 2).name)
+        assert inspected["episode"] == last["episode"]
+        assert inspected["greedy_return"] == pytest.approx(last["greedy_return"], abs=1e-6)
+        assert 0.0 <= inspected["saturated_fraction"] <= 1.0
     text = report(csv_path, tmp_path / "docs")
     assert "| sb3_bnaf/Pendulum-v0 |" in text and "rb_bnaf" in text and "ddpg" in text
     assert (tmp_path / "docs" / "Pendulum-v0.png").stat().st_size > 10_000
