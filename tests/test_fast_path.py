@@ -10,6 +10,7 @@ import struct
 import numpy as np
 import pytest
 import torch as th
+from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.utils import polyak_update
 from torch import nn
 
@@ -82,6 +83,39 @@ def test_same_q_values_and_gradients(algo, env_id):
             cols = linear.weight.shape[0]
             th.testing.assert_close(mlp.weights[j].grad[i, :, :cols], linear.weight.grad.T, rtol=1e-4, atol=1e-7)
             th.testing.assert_close(mlp.biases[j].grad[i, 0, :cols], linear.bias.grad, rtol=1e-4, atol=1e-7)
+
+
+@pytest.mark.parametrize("algo", [NAF, BNAF, RBBNAF, GBBNAF])
+def test_predict_gives_the_greedy_action_of_the_plain_formula_and_of_sb3s_predict(algo, tmp_path):
+    model = algo("MlpPolicy", "sb3_bnaf/TargetProblem-v0", seed=0, policy_kwargs=dict(net_arch=[32, 16]))
+    policy = model.policy
+    obs = batch("sb3_bnaf/TargetProblem-v0", n=5)[0].numpy()
+
+    def plain_greedy(observations: np.ndarray) -> np.ndarray:
+        # The greedy action from all parts of Q (the training path, with autograd on), not the inference path.
+        return policy.parts(th.as_tensor(observations)).greedy.detach().numpy()
+
+    def sb3_predict(observations: np.ndarray) -> np.ndarray:
+        return BasePolicy.predict(policy, observations)[0]  # SB3's own, general predict()
+
+    for _ in range(2):  # before and after an optimizer step: the cached views must follow the weights
+        actions, state = policy.predict(obs)
+        assert state is None and actions.shape == (5, 2)
+        np.testing.assert_allclose(actions, plain_greedy(obs), rtol=1e-6, atol=1e-6)
+        np.testing.assert_allclose(actions, sb3_predict(obs), rtol=1e-6, atol=1e-6)
+        single, _ = model.predict(obs[0], deterministic=True)  # one unbatched observation
+        assert single.shape == (2,)
+        np.testing.assert_allclose(single, actions[0], rtol=1e-6, atol=1e-6)
+        with th.no_grad():
+            for parameter in policy.q_net.parameters():
+                parameter.add_(0.1 * th.randn_like(parameter))
+    model.save(tmp_path / "model")
+    loaded = algo.load(tmp_path / "model")
+    np.testing.assert_allclose(loaded.predict(obs)[0], plain_greedy(obs), rtol=1e-6, atol=1e-6)
+    with pytest.raises(ValueError, match="observation"):
+        policy.predict(obs[:, :3])  # SB3's shape error, from its own predict()
+    with pytest.raises(RuntimeError, match="no_grad"):
+        policy.q_net.mlp.forward_one(th.as_tensor(obs), 1)
 
 
 HAS_CXX = shutil.which(os.environ.get("CXX", "g++")) is not None

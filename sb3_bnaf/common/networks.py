@@ -44,6 +44,7 @@ class StackedMLP(nn.Module):
         self.weights = nn.ParameterList()
         self.biases = nn.ParameterList()
         self._layer_cache: tuple[tuple[th.Tensor, th.Tensor], ...] | None = None
+        self._inference_cache: dict[int, tuple[tuple[th.Tensor, th.Tensor], ...]] = {}
         for fan_in, fan_out in itertools.pairwise(widths):
             # The same distribution as torch.nn.Linear's default initialisation, per network.
             bound = 1.0 / math.sqrt(fan_in)
@@ -70,6 +71,26 @@ class StackedMLP(nn.Module):
             h = th.baddbmm(b, self.activation(h), w)
         return h
 
+    def forward_one(self, x: th.Tensor, net: int) -> th.Tensor:
+        """Output of network ``net`` alone, shape ``(batch, max_out)``, without autograd.
+
+        The same layers as :meth:`forward`, as 2-D products on cached per-network views: the
+        greedy action of one observation is then about 8 kernels instead of about 20.
+        """
+        if th.is_grad_enabled():
+            raise RuntimeError("StackedMLP.forward_one is for inference: call it under torch.no_grad()")
+        layers = self._inference_cache.get(net)
+        if layers is None:
+            # Views share the parameters' storage, so optimizer steps and load_state_dict(copy) show
+            # through; _apply and load_state_dict(assign=True) replace the parameters and clear this.
+            layers = self._inference_cache[net] = tuple((w[net], b[net, 0]) for w, b in self._layers)
+        (w, b), *hidden = layers
+        h = th.matmul(x, w) + b
+        activation = self.activation.forward  # no hooks on this internal module: skip Module.__call__
+        for w, b in hidden:
+            h = th.addmm(b, activation(h), w)
+        return h
+
     @property
     def _layers(self) -> tuple[tuple[th.Tensor, th.Tensor], ...]:
         # Indexing a ParameterList goes through Module.__getattr__ (microseconds per access, and
@@ -79,17 +100,21 @@ class StackedMLP(nn.Module):
             self._layer_cache = tuple(zip(self.weights, self.biases))
         return self._layer_cache
 
-    def _apply(self, fn, recurse=True):  # type: ignore[no-untyped-def]
+    def _clear_caches(self) -> None:
         self._layer_cache = None
+        self._inference_cache = {}
+
+    def _apply(self, fn, recurse=True):  # type: ignore[no-untyped-def]
+        self._clear_caches()
         return super()._apply(fn, recurse)
 
     def _load_from_state_dict(self, *args, **kwargs) -> None:  # type: ignore[no-untyped-def]
-        self._layer_cache = None  # load_state_dict(assign=True) replaces the parameters
+        self._clear_caches()  # load_state_dict(assign=True) replaces the parameters
         super()._load_from_state_dict(*args, **kwargs)
 
     def __setstate__(self, state: dict) -> None:
         super().__setstate__(state)
-        self._layer_cache = None
+        self._clear_caches()
 
     def unstack(self) -> list[nn.Sequential]:
         """The same networks as separate ``nn.Sequential`` of ``nn.Linear`` (copies, for checks)."""

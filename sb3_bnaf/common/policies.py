@@ -93,8 +93,11 @@ class QuadraticQNetwork(nn.Module):
         if self._centre_index is None:
             return self(obs).greedy
         i = self._centre_index
-        raw_centre = self.mlp(self.features(obs), nets=slice(i, i + 1))[0, :, : self.centre_source.num_outputs]
-        return self.head.centre_and_greedy(raw_centre)[1]
+        if th.is_grad_enabled():
+            raw_centre = self.mlp(self.features(obs), nets=slice(i, i + 1))[0]
+        else:  # predict(): the lighter inference path of the same network
+            raw_centre = self.mlp.forward_one(self.features(obs), i)
+        return self.head.centre_and_greedy(raw_centre[:, : self.centre_source.num_outputs])[1]
 
     def forward(self, obs: th.Tensor) -> QuadraticParts:
         """All parts of Q at a batch of observations."""
@@ -305,6 +308,34 @@ class QuadraticPolicy(BasePolicy):
     def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
         # Always greedy: exploration noise is added by the algorithm, as for DDPG / TD3.
         return self.greedy_actions(observation).detach()
+
+    def predict(
+        self,
+        observation: np.ndarray | dict[str, np.ndarray],
+        state: tuple[np.ndarray, ...] | None = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = False,
+    ) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None]:
+        # SB3's predict() without the generality a flat Box observation does not need: SB3 calls it
+        # at every environment step, and its conversions cost about as much as the greedy action.
+        space = self.observation_space
+        if not (isinstance(observation, np.ndarray) and isinstance(space, spaces.Box) and not is_image_space(space)):
+            return super().predict(observation, state, episode_start, deterministic)
+        if observation.shape == space.shape:
+            vectorized = False
+        elif observation.shape[1:] == space.shape:
+            vectorized = True
+        else:
+            return super().predict(observation, state, episode_start, deterministic)  # SB3's error message
+        self.set_training_mode(False)
+        # The head's buffer gives the device; SB3's `device` property walks all parameters (~30 us).
+        obs_tensor = th.as_tensor(observation, device=self.q_net.head.low.device).reshape(-1, *space.shape)
+        with th.no_grad():
+            actions = self._predict(obs_tensor, deterministic=deterministic)
+        actions = actions.cpu().numpy().reshape(-1, *self.action_space.shape)
+        # The greedy action is in U already; the clip is SB3's (a no-op here) for the same output.
+        actions = np.clip(actions, self.action_space.low, self.action_space.high)
+        return (actions if vectorized else actions[0]), state
 
     def set_training_mode(self, mode: bool) -> None:
         # SB3 calls this at every predict(); walking the modules only when the mode changes saves
