@@ -17,6 +17,7 @@ from torch import nn
 import sb3_bnaf  # noqa: F401
 from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF
 from sb3_bnaf.common.numerics import flush_denormals, flushing_denormals
+from sb3_bnaf.common.optim import LeanAdam
 from sb3_bnaf.naf.naf import compiled_bellman_loss
 
 
@@ -169,6 +170,38 @@ def test_same_first_updates_as_the_plain_training_step(algo, torch_compile):
         th.testing.assert_close(fast, plain, rtol=1e-5, atol=1e-6)
     for fast, plain in zip(model.policy.q_net_target.parameters(), reference_target.parameters()):
         th.testing.assert_close(fast, plain, rtol=1e-5, atol=1e-6)
+
+
+def test_lean_adam_steps_exactly_as_torchs_fused_adam():
+    """LeanAdam's direct kernel call against torch's own fused Adam: the same bits, hooks and fallbacks."""
+    gen = th.Generator().manual_seed(0)
+    shapes = [(3, 5), (7,), (2, 1, 4)]
+    lean_params = [nn.Parameter(th.randn(shape, generator=gen)) for shape in shapes]
+    torch_params = [nn.Parameter(p.detach().clone()) for p in lean_params]
+    lean = LeanAdam(lean_params, lr=1e-2, betas=(0.8, 0.99), weight_decay=0.1)
+    reference = th.optim.Adam(torch_params, lr=1e-2, betas=(0.8, 0.99), weight_decay=0.1, fused=True)
+    hook_calls = []
+    lean.register_step_post_hook(lambda *args: hook_calls.append(1))
+    for step in range(6):
+        if step == 3:  # a restored state (new tensors) and a new learning rate, as SB3's schedule sets it
+            lean.load_state_dict(copy.deepcopy(reference.state_dict()))
+            for group in (*lean.param_groups, *reference.param_groups):
+                group["lr"] = 3e-3
+        for i, (a, b) in enumerate(zip(lean_params, torch_params)):
+            grad = th.randn(a.shape, generator=gen)
+            # Step 4: one parameter without a gradient (Adam skips it): the fallback path.
+            a.grad, b.grad = (None, None) if (step == 4 and i == 1) else (grad.clone(), grad.clone())
+        lean.step()
+        reference.step()
+        for a, b in zip(lean_params, torch_params):
+            th.testing.assert_close(a, b, rtol=0, atol=0)
+        for a, b in zip(lean_params, torch_params):
+            for key in ("exp_avg", "exp_avg_sq", "step"):
+                th.testing.assert_close(lean.state[a][key], reference.state[b][key], rtol=0, atol=0)
+        # The direct path is taken from the second step on (the first creates the state); after
+        # load_state_dict it works on the restored tensors, or the state comparison above would fail.
+        assert (lean._state_lists is not None) == (step > 0)
+    assert len(hook_calls) == 6
 
 
 def adam_first_moment_after_zero_gradients(steps: int) -> th.Tensor:

@@ -16,6 +16,7 @@ from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
 
 from sb3_bnaf.common.networks import StackedMLP
+from sb3_bnaf.common.optim import LeanAdam
 from sb3_bnaf.common.quadratic import (
     CholeskyPrecision,
     ControlCostPrecision,
@@ -146,7 +147,7 @@ class QuadraticPolicy(BasePolicy):
     features_extractor_class, features_extractor_kwargs, normalize_images:
         As in SB3 (the gradient-based centre requires a flattening extractor).
     optimizer_class, optimizer_kwargs:
-        The optimizer (Adam by default).
+        The optimizer (default :class:`~sb3_bnaf.common.optim.LeanAdam`: torch's fused Adam, stepped directly).
     """
 
     bounded: ClassVar[bool] = False
@@ -173,7 +174,7 @@ class QuadraticPolicy(BasePolicy):
         features_extractor_class: type[BaseFeaturesExtractor] = FlattenExtractor,
         features_extractor_kwargs: dict[str, Any] | None = None,
         normalize_images: bool = True,
-        optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
+        optimizer_class: type[th.optim.Optimizer] = LeanAdam,
         optimizer_kwargs: dict[str, Any] | None = None,
     ) -> None:
         if not isinstance(action_space, spaces.Box):
