@@ -84,7 +84,7 @@ class NAF(OffPolicyAlgorithm):
     :param n_steps: n-step returns (1 by default)
     :param loss: ``"mse"`` (default) or ``"huber"``
     :param max_grad_norm: clip the gradient norm to this value (None: no clipping)
-    :param torch_compile: compile the loss with ``torch.compile`` (measured 1.1-1.5x the steps/s of the eager
+    :param torch_compile: compile the loss with ``torch.compile`` (measured 1.1-1.55x the steps/s of the eager
         path on CPU, least for GB-BNAF; the first update of a process compiles for 8-30 s; needs a C++ compiler)
     :param stats_window_size: window for the rollout statistics
     :param tensorboard_log: the log location for tensorboard (if None, no logging)
