@@ -163,3 +163,15 @@ def test_conf_file_replaces_the_project_hyperparameters(tmp_path, monkeypatch, c
     main([*own, "--conf-file", str(conf), "--algos", "bnaf", "--envs", "sb3_bnaf/Pendulum-v0", "--seeds", "0,1"])
     assert [(spec.algo, spec.seed, spec.config) for spec in calls["specs"]] == [("bnaf", 0, str(conf)), ("bnaf", 1, str(conf))]
     assert calls["out_dir"].resolve() == (tmp_path / "t_report").resolve()
+
+
+def test_compare_runs_keeps_finished_runs_with_their_final_and_late_median(tmp_path):
+    compare_runs = _load_script("compare_runs")
+    csv_path = tmp_path / "experiment.csv"
+    lines = ["algo,env,seed,episode,greedy_return"]
+    lines += [f"bnaf,sb3_bnaf/Pendulum-v0,0,{20 * i},{-float(i)}" for i in range(51)]  # finished at 1000
+    lines += ["bnaf,sb3_bnaf/Pendulum-v0,1,0,-1.0", "bnaf,sb3_bnaf/Pendulum-v0,1,20,-2.0"]  # unfinished
+    csv_path.write_text("\n".join(lines) + "\n")
+    finished = compare_runs.finished_runs(csv_path, episodes=1000)
+    # The last 10 evaluations are episodes 820..1000, returns -41..-50: median -45.5.
+    assert finished == {("bnaf", "sb3_bnaf/Pendulum-v0", 0): (-50.0, -45.5)}
