@@ -16,20 +16,24 @@ from pathlib import Path
 
 import numpy as np
 
-from sb3_bnaf.benchmark import DEFAULT_CSV, LATE_EVALUATIONS, PAPER_ALGOS, PAPER_ENVS, read_rows
+from sb3_bnaf.benchmark import (
+    DEFAULT_CSV,
+    LATE_EVALUATIONS,
+    PAPER_ALGOS,
+    PAPER_ENVS,
+    evaluations_by_run,
+    read_rows,
+    run_late_median,
+)
 
 
 def finished_runs(csv_path: Path, episodes: int) -> dict[tuple[str, str, int], tuple[float, float]]:
     """(algo, env, seed) -> (final greedy return, median of the last 10 evaluations), finished runs only."""
-    evaluations: dict[tuple[str, str, int], list[tuple[int, float]]] = {}
-    for row in read_rows(csv_path):
-        evaluations.setdefault((row["algo"], row["env"], row["seed"]), []).append((row["episode"], row["greedy_return"]))
-    finished = {}
-    for key, evals in evaluations.items():
-        evals.sort()
-        if evals[-1][0] == episodes:
-            finished[key] = (evals[-1][1], float(np.median([value for _, value in evals[-LATE_EVALUATIONS:]])))
-    return finished
+    return {
+        key: (evaluations[-1][1], run_late_median(evaluations))
+        for key, evaluations in evaluations_by_run(read_rows(csv_path)).items()
+        if evaluations[-1][0] == episodes
+    }
 
 
 def cell(final: float, late: float) -> str:

@@ -436,12 +436,22 @@ TARGETS_HEADER = [
 ]
 
 
+def evaluations_by_run(rows: list[dict[str, Any]]) -> dict[tuple[str, str, int], list[tuple[int, float]]]:
+    """Per run (algo, env, seed): its (episode, greedy return) evaluations, in episode order."""
+    runs: dict[tuple[str, str, int], list[tuple[int, float]]] = {}
+    for r in rows:
+        runs.setdefault((r["algo"], r["env"], r["seed"]), []).append((r["episode"], r["greedy_return"]))
+    return {key: sorted(evaluations) for key, evaluations in runs.items()}
+
+
+def run_late_median(evaluations: list[tuple[int, float]], last: int = LATE_EVALUATIONS) -> float:
+    """One run's median greedy return over its last ``last`` evaluations (in episode order)."""
+    return float(np.median([value for _, value in evaluations[-last:]]))
+
+
 def late_median(algo_rows: list[dict[str, Any]], last: int = LATE_EVALUATIONS) -> float:
     """Median over seeds of each seed's median greedy return over its last ``last`` evaluations."""
-    per_seed: dict[int, list[tuple[int, float]]] = {}
-    for r in algo_rows:
-        per_seed.setdefault(r["seed"], []).append((r["episode"], r["greedy_return"]))
-    return float(np.median([np.median([v for _, v in sorted(evals)[-last:]]) for evals in per_seed.values()]))
+    return float(np.median([run_late_median(evals, last) for evals in evaluations_by_run(algo_rows).values()]))
 
 
 def target_lines(env_id: str, optimum: float, finals: dict[tuple[str, str], tuple[int, list[float]]]) -> list[str]:

@@ -67,8 +67,8 @@ class LeanAdam(th.optim.Adam):
     @th.no_grad()
     def step(self, closure: Callable[[], float] | None = None) -> float | None:  # type: ignore[override]
         lists = None if closure is not None or getattr(self, "grad_scale", None) is not None else self._direct_step_lists()
-        grads = None if lists is None else [p.grad for p in lists[0]]
-        if lists is None or grads is None or any(g is None or g.is_sparse for g in grads):
+        grads = [] if lists is None else [p.grad for p in lists[0]]
+        if lists is None or any(g is None or g.is_sparse for g in grads):
             # Adam.step without the hook wrapper torch puts on it once an Adam exists: this step's own
             # wrapper already runs the step hooks.
             return _unhooked_adam_step(self, closure)

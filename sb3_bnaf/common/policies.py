@@ -63,6 +63,8 @@ class QuadraticQNetwork(nn.Module):
         self.features_extractor = features_extractor
         self.observation_space = observation_space
         self.normalize_images = normalize_images
+        #: A flat Box observation needs no preprocessing beyond a float cast (predict's fast path too).
+        self.flat_box_observation = isinstance(observation_space, spaces.Box) and not is_image_space(observation_space)
         self.head = head
         self.centre_source = centre_source
         self.precision_source = precision_source
@@ -79,7 +81,7 @@ class QuadraticQNetwork(nn.Module):
     def features(self, obs: th.Tensor) -> th.Tensor:
         """SB3's preprocessing (float cast for Box, one-hot for discrete) and the features extractor."""
         dtype = self.mlp.dtype
-        if isinstance(self.observation_space, spaces.Box) and not is_image_space(self.observation_space):
+        if self.flat_box_observation:
             # What preprocess_obs does for a Box (a float cast), but to the networks' dtype: a
             # float64 network (e.g. for gradient checks) must not see float32-rounded inputs.
             return self.features_extractor(obs.to(dtype))
@@ -320,7 +322,7 @@ class QuadraticPolicy(BasePolicy):
         # SB3's predict() without the generality a flat Box observation does not need: SB3 calls it
         # at every environment step, and its conversions cost about as much as the greedy action.
         space = self.observation_space
-        if not (isinstance(observation, np.ndarray) and isinstance(space, spaces.Box) and not is_image_space(space)):
+        if not (isinstance(observation, np.ndarray) and self.q_net.flat_box_observation):
             return super().predict(observation, state, episode_start, deterministic)
         if observation.shape == space.shape:
             vectorized = False
