@@ -18,7 +18,7 @@ import sb3_bnaf  # noqa: F401
 from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF
 from sb3_bnaf.common.numerics import flush_denormals, flushing_denormals
 from sb3_bnaf.common.optim import LeanAdam
-from sb3_bnaf.naf.naf import compiled_bellman_loss
+from sb3_bnaf.naf.naf import compiled_bellman_loss, compiled_loss_and_gradients
 
 
 def tanh_box(nu, low, high):
@@ -139,6 +139,8 @@ def test_same_first_updates_as_the_plain_training_step(algo, torch_compile):
     )
     # The compiled path is really the one trained with (one compiled function per process).
     assert (model._loss_function is compiled_bellman_loss()) is torch_compile
+    # BNAF compiled takes torch.func.grad of the compiled loss; GB-BNAF (autograd.grad inside) does not.
+    assert (model._loss_and_gradients is compiled_loss_and_gradients()) is (torch_compile and algo is BNAF)
     model.learn(40)  # fills the buffer; a few updates happen, which is fine: we start from here
     reference = copy.deepcopy(model.policy)
     reference_target = copy.deepcopy(model.policy.q_net_target)

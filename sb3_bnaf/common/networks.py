@@ -43,8 +43,8 @@ class StackedMLP(nn.Module):
         num_nets = len(self.output_dims)
         self.weights = nn.ParameterList()
         self.biases = nn.ParameterList()
-        self._layer_cache: tuple[tuple[th.Tensor, th.Tensor], ...] | None = None
-        self._inference_cache: dict[int, tuple[tuple[th.Tensor, th.Tensor], ...]] = {}
+        # net -> (the parameters the views were taken of, the per-network views), for forward_one.
+        self._inference_cache: dict[int, tuple[tuple[th.Tensor, ...], tuple[tuple[th.Tensor, th.Tensor], ...]]] = {}
         for fan_in, fan_out in itertools.pairwise(widths):
             # The same distribution as torch.nn.Linear's default initialisation, per network.
             bound = 1.0 / math.sqrt(fan_in)
@@ -79,12 +79,15 @@ class StackedMLP(nn.Module):
         """
         if th.is_grad_enabled():
             raise RuntimeError("StackedMLP.forward_one is for inference: call it under torch.no_grad()")
-        layers = self._inference_cache.get(net)
-        if layers is None:
+        parameters = self._layers
+        sources = tuple(itertools.chain.from_iterable(parameters))
+        cached = self._inference_cache.get(net)
+        if cached is None or any(a is not b for a, b in zip(cached[0], sources)):
             # Views share the parameters' storage, so optimizer steps and load_state_dict(copy) show
-            # through; _apply and load_state_dict(assign=True) replace the parameters and clear this.
-            layers = self._inference_cache[net] = tuple((w[net], b[net, 0]) for w, b in self._layers)
-        (w, b), *hidden = layers
+            # through. New parameter objects (load_state_dict(assign=True), torch.func.functional_call)
+            # fail the identity check; _apply (.to(), .double()) swaps the storage and clears the cache.
+            cached = self._inference_cache[net] = (sources, tuple((w[net], b[net, 0]) for w, b in parameters))
+        (w, b), *hidden = cached[1]
         h = th.matmul(x, w) + b
         activation = self.activation.forward  # no hooks on this internal module: skip Module.__call__
         for w, b in hidden:
@@ -93,28 +96,19 @@ class StackedMLP(nn.Module):
 
     @property
     def _layers(self) -> tuple[tuple[th.Tensor, th.Tensor], ...]:
-        # Indexing a ParameterList goes through Module.__getattr__ (microseconds per access, and
-        # the greedy action of a single observation is only ~15 small kernels), so the pairs are
-        # cached; they are rebuilt whenever the parameters may have been replaced.
-        if self._layer_cache is None:
-            self._layer_cache = tuple(zip(self.weights, self.biases))
-        return self._layer_cache
-
-    def _clear_caches(self) -> None:
-        self._layer_cache = None
-        self._inference_cache = {}
+        # The (weight, bias) pairs, read from the ParameterLists' own dicts on every call: iterating
+        # a ParameterList goes through Module.__getattr__ per entry, and slicing one builds a new
+        # module (~250 us). Never cached, so that whatever holds the parameters now is what is used
+        # (torch.func.functional_call swaps the entries of these dicts).
+        return tuple(zip(self.weights._parameters.values(), self.biases._parameters.values()))  # type: ignore[arg-type]
 
     def _apply(self, fn, recurse=True):  # type: ignore[no-untyped-def]
-        self._clear_caches()
+        self._inference_cache = {}  # the parameters get new storage
         return super()._apply(fn, recurse)
-
-    def _load_from_state_dict(self, *args, **kwargs) -> None:  # type: ignore[no-untyped-def]
-        self._clear_caches()  # load_state_dict(assign=True) replaces the parameters
-        super()._load_from_state_dict(*args, **kwargs)
 
     def __setstate__(self, state: dict) -> None:
         super().__setstate__(state)
-        self._clear_caches()
+        self._inference_cache = {}  # deep copies and unpickled copies must not share views
 
     def unstack(self) -> list[nn.Sequential]:
         """The same networks as separate ``nn.Sequential`` of ``nn.Linear`` (copies, for checks)."""

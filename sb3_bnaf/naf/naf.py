@@ -18,6 +18,7 @@ from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, ReplayBufferSamples, Schedule
 from stable_baselines3.common.vec_env import VecEnv
+from torch import nn
 from torch.nn import functional as F
 
 from sb3_bnaf.common.numerics import flush_denormals
@@ -54,6 +55,46 @@ def bellman_loss(
 def compiled_bellman_loss() -> Callable[..., tuple[th.Tensor, QuadraticParts]]:
     """``torch.compile(bellman_loss)``, made once per process on first use."""
     return th.compile(bellman_loss)
+
+
+class BellmanLoss(nn.Module):
+    """:func:`bellman_loss` as a module of the two networks, for ``torch.func.functional_call``."""
+
+    def __init__(self, q_net: QuadraticQNetwork, q_net_target: QuadraticQNetwork) -> None:
+        super().__init__()
+        self.q_net = q_net
+        self.q_net_target = q_net_target
+        #: The names of the online network's parameters in this module, in ``q_net.parameters()`` order.
+        self.online_parameter_names = tuple(f"q_net.{name}" for name, _ in q_net.named_parameters())
+
+    def forward(self, replay_data: ReplayBufferSamples, gamma: float, loss: str) -> tuple[th.Tensor, QuadraticParts]:
+        return bellman_loss(self.q_net, self.q_net_target, replay_data, gamma, loss)
+
+
+def loss_and_gradients(
+    loss_module: BellmanLoss, parameters: tuple[th.Tensor, ...], replay_data: ReplayBufferSamples, gamma: float, loss: str
+) -> tuple[th.Tensor, QuadraticParts, tuple[th.Tensor, ...]]:
+    """The Bellman loss, the parts of Q, and the gradient of the loss by the online network's ``parameters``.
+
+    The same numbers as ``bellman_loss`` followed by ``loss.backward()``. Under ``torch.compile``,
+    ``torch.func.grad`` puts the forward and the backward in one graph, with no autograd engine and
+    no separate backward function between them: on the 2-core CPU VM that is about a quarter less
+    time per update than the compiled loss and ``backward()``.
+    """
+
+    def loss_of(values: tuple[th.Tensor, ...]) -> tuple[th.Tensor, tuple[th.Tensor, QuadraticParts]]:
+        named = dict(zip(loss_module.online_parameter_names, values))
+        value, parts = th.func.functional_call(loss_module, named, (replay_data, gamma, loss))
+        return value, (value, parts)
+
+    gradients, (value, parts) = th.func.grad(loss_of, has_aux=True)(parameters)
+    return value, parts, gradients
+
+
+@functools.cache
+def compiled_loss_and_gradients() -> Callable[..., tuple[th.Tensor, QuadraticParts, tuple[th.Tensor, ...]]]:
+    """``torch.compile(loss_and_gradients)``, made once per process on first use."""
+    return th.compile(loss_and_gradients)
 
 
 class NAF(OffPolicyAlgorithm):
@@ -190,6 +231,11 @@ class NAF(OffPolicyAlgorithm):
         self.q_net_target = self.policy.q_net_target
         # torch.compile fuses the loss's forward and backward (one graph instead of ~100 small ops).
         self._loss_function = compiled_bellman_loss() if self.torch_compile else bellman_loss
+        # Compiled, torch.func.grad makes forward and backward one graph. Not for a centre made from
+        # grad_x V (GB-BNAF), which torch.autograd.grad computes inside the loss.
+        use_func_grad = self.torch_compile and not self.q_net.centre_source.needs_value_gradient
+        self._loss_and_gradients = compiled_loss_and_gradients() if use_func_grad else None
+        self._bellman_loss_module = BellmanLoss(self.q_net, self.q_net_target)
         self._params = list(self.q_net.parameters())
         self._target_params = list(self.q_net_target.parameters())
 
@@ -227,9 +273,7 @@ class NAF(OffPolicyAlgorithm):
         losses = []
         for _ in range(gradient_steps):
             replay_data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
-            loss, parts = self._loss_function(self.q_net, self.q_net_target, replay_data, self.gamma, self.loss)
-            self.policy.optimizer.zero_grad(set_to_none=True)
-            loss.backward()
+            loss, parts = self._loss_with_gradients(replay_data)
             if self.max_grad_norm is not None:
                 th.nn.utils.clip_grad_norm_(self._params, self.max_grad_norm)
             self.policy.optimizer.step()
@@ -240,7 +284,21 @@ class NAF(OffPolicyAlgorithm):
         self._n_updates += gradient_steps
         # Kept for the head statistics, which are only computed when the logs are written.
         self._last_parts = QuadraticParts(*(part.detach() for part in parts))
-        return th.stack(losses).mean().item()
+        return (losses[0] if len(losses) == 1 else th.stack(losses).mean()).item()
+
+    def _loss_with_gradients(self, replay_data: ReplayBufferSamples) -> tuple[th.Tensor, QuadraticParts]:
+        """The loss and the parts of Q on a batch, with the loss's gradient in the parameters' ``.grad``."""
+        if self._loss_and_gradients is not None:
+            loss, parts, gradients = self._loss_and_gradients(
+                self._bellman_loss_module, tuple(p.detach() for p in self._params), replay_data, self.gamma, self.loss
+            )
+            for parameter, gradient in zip(self._params, gradients):
+                parameter.grad = gradient
+            return loss, parts
+        loss, parts = self._loss_function(self.q_net, self.q_net_target, replay_data, self.gamma, self.loss)
+        self.policy.optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        return loss, parts
 
     def dump_logs(self) -> None:
         if self._last_parts is not None:
@@ -275,7 +333,16 @@ class NAF(OffPolicyAlgorithm):
         )
 
     def _excluded_save_params(self) -> list[str]:
-        excluded = ["q_net", "q_net_target", "_params", "_target_params", "_last_parts", "_loss_function"]
+        excluded = [
+            "q_net",
+            "q_net_target",
+            "_params",
+            "_target_params",
+            "_last_parts",
+            "_loss_function",
+            "_loss_and_gradients",
+            "_bellman_loss_module",
+        ]
         return [*super()._excluded_save_params(), *excluded]
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:

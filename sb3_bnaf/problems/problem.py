@@ -77,6 +77,11 @@ class ControlAffineProblem:
     _constant_r: np.ndarray | None = field(default=None, init=False, repr=False, compare=False)
     # The same constant as nested tuples, for the scalar path (built once, not at every step).
     _constant_r_rows: tuple[tuple[float, ...], ...] | None = field(default=None, init=False, repr=False, compare=False)
+    # And as a tensor: converting the array at each call puts a numpy conversion into traced code,
+    # which torch.compile under torch.func.grad cannot guard (a dispatch-key mismatch).
+    _constant_r_tensor: th.Tensor | None = field(default=None, init=False, repr=False, compare=False)
+    # n and m as Python ints (reading the arrays' sizes inside traced code is a numpy conversion too).
+    _dims: tuple[int, int] = field(default=(0, 0), init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__  # frozen dataclass: normalise the fields once
@@ -97,6 +102,7 @@ class ControlAffineProblem:
             )
         if self.initial_state.size == 0 or not np.all(np.isfinite(self.initial_state)):
             raise ValueError(f"{self.name}: initial_state must be a non-empty finite vector, got {self.initial_state}")
+        set_(self, "_dims", (int(self.initial_state.size), int(self.low.size)))
         n, m = self.n, self.m
         if not callable(self.control_cost):
             try:
@@ -111,12 +117,19 @@ class ControlAffineProblem:
                 )
             set_(self, "_constant_r", r)
             set_(self, "_constant_r_rows", tuple(tuple(float(v) for v in row) for row in r))
+            set_(self, "_constant_r_tensor", th.as_tensor(r))
         for labels, size, what in ((self.state_labels, n, "state_labels"), (self.control_labels, m, "control_labels")):
             if labels is not None and len(labels) != size:
                 raise ValueError(f"{self.name}: {what} must have {size} entries, got {len(labels)}")
         self._validate_at(0.0, self.initial_state)
         for array in (self.low, self.high, self.initial_state):
             array.setflags(write=False)  # shared by every environment of the problem: read-only
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        # Unpickling (e.g. the problem in a saved model's policy_kwargs): the derived fields are
+        # recomputed, so that a problem pickled by an older version gets the ones it lacks.
+        self.__dict__.update(state)
+        self.__post_init__()
 
     def __copy__(self) -> ControlAffineProblem:
         return self
@@ -148,12 +161,12 @@ class ControlAffineProblem:
     @property
     def n(self) -> int:
         """Dimension of the state x."""
-        return int(self.initial_state.size)
+        return self._dims[0]
 
     @property
     def m(self) -> int:
         """Dimension of the control u."""
-        return int(self.low.size)
+        return self._dims[1]
 
     # ------------------------------------------------------------------ model
     def f(self, t: Any, x: Any) -> Any:
@@ -187,7 +200,7 @@ class ControlAffineProblem:
         if ops is MATH:
             return self._constant_r_rows
         if isinstance(x, th.Tensor):
-            return th.as_tensor(r, dtype=x.dtype, device=x.device).expand(*x.shape[:-1], self.m, self.m)
+            return self._constant_r_tensor.to(dtype=x.dtype, device=x.device).expand(*x.shape[:-1], self.m, self.m)
         return np.broadcast_to(r, (*np.shape(x)[:-1], self.m, self.m))
 
     def sigma(self, x: Any) -> Any:
