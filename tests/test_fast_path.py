@@ -18,7 +18,7 @@ import sb3_bnaf  # noqa: F401
 from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF
 from sb3_bnaf.common.numerics import flush_denormals, flushing_denormals
 from sb3_bnaf.common.optim import LeanAdam
-from sb3_bnaf.naf.naf import compiled_bellman_loss, compiled_loss_and_gradients
+from sb3_bnaf.naf.naf import bellman_loss, compiled_bellman_loss, compiled_loss_and_gradients, loss_and_gradients
 
 
 def tanh_box(nu, low, high):
@@ -119,7 +119,64 @@ def test_predict_gives_the_greedy_action_of_the_plain_formula_and_of_sb3s_predic
         policy.q_net.mlp.forward_one(th.as_tensor(obs), 1)
 
 
+@pytest.mark.parametrize("activation_fn", [nn.ReLU, nn.Tanh, nn.ELU])
+def test_numpy_greedy_action_is_the_torch_one(activation_fn):
+    """predict()'s numpy path: the same greedy action as torch's, and torch wherever numpy cannot follow."""
+    policy_kwargs = dict(net_arch=[32, 16], activation_fn=activation_fn, squash="clip")
+    model = BNAF("MlpPolicy", "sb3_bnaf/TargetProblem-v0", seed=0, policy_kwargs=policy_kwargs)
+    q_net = model.q_net
+    obs = batch("sb3_bnaf/TargetProblem-v0", n=7)[0]
+    with th.no_grad():
+        q_net.mlp.weights[-1].mul_(100)  # large outputs: some centres land outside U
+        torch_greedy = q_net.greedy(obs).numpy()
+        numpy_greedy = q_net.greedy_numpy(obs.numpy())
+        if activation_fn is nn.ELU:  # no numpy form of it here: predict() stays in torch
+            assert numpy_greedy is None
+        else:
+            assert isinstance(numpy_greedy, np.ndarray) and numpy_greedy.dtype == np.float32
+            np.testing.assert_allclose(numpy_greedy, torch_greedy, rtol=1e-6, atol=1e-6)
+            assert np.any(np.abs(numpy_greedy) == 1)  # the clip to U is exercised
+            np.testing.assert_allclose(
+                q_net.mlp.forward_one(obs.numpy(), 0), q_net.mlp.forward_one(obs, 0).numpy(), rtol=1e-6, atol=1e-6
+            )
+            with pytest.raises(ValueError, match=r"float64 array for torch\.float32 parameters"):
+                q_net.mlp.forward_one(obs.numpy().astype(np.float64), 0)
+        np.testing.assert_allclose(model.policy.predict(obs.numpy())[0], torch_greedy, rtol=1e-6, atol=1e-6)
+        model.policy.double()  # another dtype: torch again
+        assert q_net.greedy_numpy(obs.numpy()) is None
+        np.testing.assert_allclose(model.policy.predict(obs.numpy())[0], torch_greedy, rtol=1e-6, atol=1e-6)
+    gb_model = GBBNAF("MlpPolicy", "sb3_bnaf/TargetProblem-v0", seed=0, policy_kwargs=dict(net_arch=[32, 16]))
+    assert gb_model.q_net.greedy_numpy(obs.numpy()) is None  # a centre from grad_x V needs torch's autograd
+
+
 HAS_CXX = shutil.which(os.environ.get("CXX", "g++")) is not None
+
+
+@pytest.mark.parametrize("algo", [NAF, BNAF, RBBNAF])
+def test_torch_func_gradients_are_those_of_backward(algo):
+    """loss_and_gradients (torch.func.grad, what the compiled path runs) against bellman_loss and backward()."""
+    model = algo("MlpPolicy", "sb3_bnaf/TargetProblem-v0", seed=0, batch_size=32, policy_kwargs=dict(net_arch=[32, 16]))
+    model.learn(40)
+    data = model.replay_buffer.sample(32)
+    loss, parts = bellman_loss(model.q_net, model.q_net_target, data, model.gamma, "huber")
+    model.policy.optimizer.zero_grad()
+    loss.backward()
+    before = [p.detach().clone() for p in model._params]
+    func_loss, func_parts, gradients = loss_and_gradients(
+        model._bellman_loss_module, tuple(p.detach() for p in model._params), data, model.gamma, "huber"
+    )
+    th.testing.assert_close(func_loss, loss.detach(), rtol=1e-6, atol=0)
+    for a, b in zip(func_parts, parts):
+        th.testing.assert_close(a, b.detach(), rtol=1e-6, atol=0)
+    assert len(gradients) == len(model._params) == 6  # the stacked weights and biases of the three layers
+    for gradient, parameter in zip(gradients, model._params):
+        assert gradient.abs().sum() > 0  # a real gradient, not the zeros of a stale parameter reference
+        th.testing.assert_close(gradient, parameter.grad, rtol=1e-5, atol=1e-7)
+    # The target network is not differentiated, and nothing is left swapped in the modules.
+    assert all(p.grad is None for p in model.q_net_target.parameters())
+    for p, b in zip(model._params, before):
+        assert isinstance(p, nn.Parameter) and th.equal(p, b)
+    assert all(a is b for a, b in zip(model.q_net.parameters(), model._params))
 
 
 @pytest.mark.parametrize("algo", [BNAF, GBBNAF])

@@ -4,9 +4,19 @@ from __future__ import annotations
 
 import itertools
 import math
+import operator
+from collections.abc import Callable
+from typing import Any
 
+import numpy as np
 import torch as th
 from torch import nn
+
+# The activations forward_one can also apply to numpy arrays (the same values as torch's).
+NUMPY_ACTIVATIONS: dict[type[nn.Module], Callable[[np.ndarray], np.ndarray]] = {
+    nn.ReLU: lambda h: np.maximum(h, 0),
+    nn.Tanh: np.tanh,
+}
 
 
 class StackedMLP(nn.Module):
@@ -43,8 +53,11 @@ class StackedMLP(nn.Module):
         num_nets = len(self.output_dims)
         self.weights = nn.ParameterList()
         self.biases = nn.ParameterList()
-        # net -> (the parameters the views were taken of, the per-network views), for forward_one.
-        self._inference_cache: dict[int, tuple[tuple[th.Tensor, ...], tuple[tuple[th.Tensor, th.Tensor], ...]]] = {}
+        #: Whether :meth:`forward_one` can compute in numpy (it knows the activation's numpy form).
+        self.numpy_inference = type(self.activation) in NUMPY_ACTIVATIONS
+        # net -> (the parameters the views were taken of, the per-network views, their numpy views or
+        # None off the CPU), for forward_one.
+        self._inference_cache: dict[int, tuple[tuple[th.Tensor, ...], tuple[tuple[Any, Any], ...], Any]] = {}
         for fan_in, fan_out in itertools.pairwise(widths):
             # The same distribution as torch.nn.Linear's default initialisation, per network.
             bound = 1.0 / math.sqrt(fan_in)
@@ -71,22 +84,40 @@ class StackedMLP(nn.Module):
             h = th.baddbmm(b, self.activation(h), w)
         return h
 
-    def forward_one(self, x: th.Tensor, net: int) -> th.Tensor:
+    def forward_one(self, x: th.Tensor | np.ndarray, net: int) -> th.Tensor | np.ndarray:
         """Output of network ``net`` alone, shape ``(batch, max_out)``, without autograd.
 
         The same layers as :meth:`forward`, as 2-D products on cached per-network views: the
-        greedy action of one observation is then about 8 kernels instead of about 20.
+        greedy action of one observation is then about 8 kernels instead of about 20. On the CPU,
+        ``x`` may be a numpy array of the parameters' dtype (with :attr:`numpy_inference`): numpy
+        then computes the same layers on views of the same memory, at a few microseconds less per
+        kernel than torch, which is most of one observation's time.
         """
         if th.is_grad_enabled():
             raise RuntimeError("StackedMLP.forward_one is for inference: call it under torch.no_grad()")
-        parameters = self._layers
-        sources = tuple(itertools.chain.from_iterable(parameters))
+        sources = (*self.weights._parameters.values(), *self.biases._parameters.values())
         cached = self._inference_cache.get(net)
-        if cached is None or any(a is not b for a, b in zip(cached[0], sources)):
+        if cached is None or not all(map(operator.is_, cached[0], sources)):
             # Views share the parameters' storage, so optimizer steps and load_state_dict(copy) show
             # through. New parameter objects (load_state_dict(assign=True), torch.func.functional_call)
             # fail the identity check; _apply (.to(), .double()) swaps the storage and clears the cache.
-            cached = self._inference_cache[net] = (sources, tuple((w[net], b[net, 0]) for w, b in parameters))
+            views = tuple((w[net], b[net, 0]) for w, b in self._layers)
+            on_cpu = sources[0].device.type == "cpu"
+            arrays = tuple((w.numpy(), b.numpy()) for w, b in views) if on_cpu else None
+            cached = self._inference_cache[net] = (sources, views, arrays)
+        if isinstance(x, np.ndarray):
+            if cached[2] is None or not self.numpy_inference or x.dtype != cached[2][0][0].dtype:
+                raise ValueError(
+                    "StackedMLP.forward_one computes numpy inputs only for CPU parameters of the same dtype and "
+                    f"a ReLU or Tanh activation; got a {x.dtype} array for {sources[0].dtype} parameters on "
+                    f"{sources[0].device} with {type(self.activation).__name__}"
+                )
+            activation = NUMPY_ACTIVATIONS[type(self.activation)]
+            (w, b), *hidden = cached[2]
+            h = x @ w + b
+            for w, b in hidden:
+                h = activation(h) @ w + b
+            return h
         (w, b), *hidden = cached[1]
         h = th.matmul(x, w) + b
         activation = self.activation.forward  # no hooks on this internal module: skip Module.__call__

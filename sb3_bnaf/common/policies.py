@@ -77,6 +77,14 @@ class QuadraticQNetwork(nn.Module):
             self._precision_index = len(output_dims)
             output_dims.append(precision_source.num_outputs)
         self.mlp = StackedMLP(features_extractor.features_dim, net_arch, output_dims, activation_fn)
+        # predict() may compute the greedy action in numpy: it needs a centre network (not grad_x V),
+        # the plain flattening of a Box observation, and an activation numpy knows.
+        self._numpy_greedy = (
+            self._centre_index is not None
+            and self.flat_box_observation
+            and type(features_extractor) is FlattenExtractor
+            and self.mlp.numpy_inference
+        )
 
     def features(self, obs: th.Tensor) -> th.Tensor:
         """SB3's preprocessing (float cast for Box, one-hot for discrete) and the features extractor."""
@@ -100,6 +108,21 @@ class QuadraticQNetwork(nn.Module):
             raw_centre = self.mlp(self.features(obs), nets=slice(i, i + 1))[0]
         else:  # predict(): the lighter inference path of the same network
             raw_centre = self.mlp.forward_one(self.features(obs), i)
+        return self.head.centre_and_greedy(raw_centre[:, : self.centre_source.num_outputs])[1]
+
+    def greedy_numpy(self, obs: np.ndarray) -> np.ndarray | None:
+        """mu(s) of a batch of flat observations, computed in numpy; None where it must be torch.
+
+        The same network and squash as :meth:`greedy` (to float rounding), for ``predict()``: for one
+        observation, numpy's per-call cost is a few microseconds against torch's tens. None (use
+        :meth:`greedy`) for a centre made from grad_x V, another features extractor or activation,
+        or networks that are not float32 on the CPU. Call it under ``torch.no_grad()``.
+        """
+        low = self.head.low  # .to() and .double() convert it with the networks: their device and dtype
+        if not self._numpy_greedy or low.dtype != th.float32 or low.device.type != "cpu":
+            return None
+        features = np.asarray(obs, dtype=np.float32).reshape(len(obs), -1)  # FlattenExtractor, as a view
+        raw_centre = self.mlp.forward_one(features, self._centre_index)  # type: ignore[arg-type]
         return self.head.centre_and_greedy(raw_centre[:, : self.centre_source.num_outputs])[1]
 
     def forward(self, obs: th.Tensor) -> QuadraticParts:
@@ -331,11 +354,14 @@ class QuadraticPolicy(BasePolicy):
         else:
             return super().predict(observation, state, episode_start, deterministic)  # SB3's error message
         self.set_training_mode(False)
-        # The head's buffer gives the device; SB3's `device` property walks all parameters (~30 us).
-        obs_tensor = th.as_tensor(observation, device=self.q_net.head.low.device).reshape(-1, *space.shape)
+        observation = observation.reshape(-1, *space.shape)
         with th.no_grad():
-            actions = self._predict(obs_tensor, deterministic=deterministic)
-        actions = actions.cpu().numpy().reshape(-1, *self.action_space.shape)
+            actions = self.q_net.greedy_numpy(observation)
+            if actions is None:
+                # The head's buffer gives the device; SB3's `device` property walks all parameters (~30 us).
+                obs_tensor = th.as_tensor(observation, device=self.q_net.head.low.device)
+                actions = self._predict(obs_tensor, deterministic=deterministic).cpu().numpy()
+        actions = actions.reshape(-1, *self.action_space.shape)
         # The greedy action is in U already; the clip is SB3's (a no-op here) for the same output.
         actions = np.clip(actions, self.action_space.low, self.action_space.high)
         return (actions if vectorized else actions[0]), state

@@ -24,23 +24,25 @@ from __future__ import annotations
 
 import numbers
 from collections.abc import Callable
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, TypeVar
 
 import numpy as np
 import torch as th
 from torch import nn
 
 SQUASHES = ("tanh", "clip")
+Array = TypeVar("Array", th.Tensor, np.ndarray)
 
 
-def tanh_box(nu: th.Tensor, low: th.Tensor, high: th.Tensor) -> th.Tensor:
-    r""":math:`\tanh_{\alpha,\beta}(\nu) = \alpha + (1 + \tanh\nu)(\beta - \alpha)/2` (paper, §5.1)."""
-    return low + (1 + th.tanh(nu)) * (high - low) / 2
+def tanh_box(nu: Array, low: Array, high: Array) -> Array:
+    r""":math:`\tanh_{\alpha,\beta}(\nu) = \alpha + (1 + \tanh\nu)(\beta - \alpha)/2` (paper, §5.1); tensors or arrays."""
+    tanh = np.tanh if isinstance(nu, np.ndarray) else th.tanh
+    return low + (1 + tanh(nu)) * (high - low) / 2
 
 
-def clip_box(nu: th.Tensor, low: th.Tensor, high: th.Tensor) -> th.Tensor:
+def clip_box(nu: Array, low: Array, high: Array) -> Array:
     r""":math:`\mathrm{clip}_{\alpha,\beta}(\nu)`: the exact minimiser of (19) over the box when P is diagonal."""
-    return th.clamp(nu, low, high)
+    return np.clip(nu, low, high) if isinstance(nu, np.ndarray) else th.clamp(nu, low, high)
 
 
 def quadratic_form(d: th.Tensor, precision: th.Tensor) -> th.Tensor:
@@ -82,6 +84,8 @@ class QuadraticHead(nn.Module):
         self._squash: Callable[[th.Tensor, th.Tensor, th.Tensor], th.Tensor] = tanh_box if squash == "tanh" else clip_box
         self.register_buffer("low", th.as_tensor(np.asarray(low), dtype=th.float32))
         self.register_buffer("high", th.as_tensor(np.asarray(high), dtype=th.float32))
+        # The box as float32 arrays too, for squashing numpy arrays (the box is the action space's: fixed).
+        self._bounds_array = (self.low.numpy().copy(), self.high.numpy().copy())
 
     @property
     def action_centre(self) -> th.Tensor:
@@ -93,11 +97,13 @@ class QuadraticHead(nn.Module):
         """s = (high - low) / 2 (the diagonal of S)."""
         return (self.high - self.low) / 2
 
-    def squash(self, nu: th.Tensor) -> th.Tensor:
-        """Map an unconstrained vector into U."""
+    def squash(self, nu: Array) -> Array:
+        """Map an unconstrained vector into U (a tensor, or a float32 numpy array)."""
+        if isinstance(nu, np.ndarray):
+            return self._squash(nu, *self._bounds_array)
         return self._squash(nu, self.low, self.high)
 
-    def centre_and_greedy(self, raw_centre: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
+    def centre_and_greedy(self, raw_centre: Array) -> tuple[Array, Array]:
         """(centre, greedy action) from the unconstrained output of the centre source."""
         if self.bounded:
             return raw_centre, self.squash(raw_centre)
