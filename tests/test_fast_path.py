@@ -141,7 +141,11 @@ def test_numpy_greedy_action_is_the_torch_one(activation_fn):
             )
             with pytest.raises(ValueError, match=r"float64 array for torch\.float32 parameters"):
                 q_net.mlp.forward_one(obs.numpy().astype(np.float64), 0)
-        np.testing.assert_allclose(model.policy.predict(obs.numpy())[0], torch_greedy, rtol=1e-6, atol=1e-6)
+        predicted = model.policy.predict(obs.numpy())[0]
+        np.testing.assert_allclose(predicted, torch_greedy, rtol=1e-6, atol=1e-6)
+        if numpy_greedy is not None:  # predict() really takes the numpy path, for float64 observations too
+            np.testing.assert_array_equal(predicted, numpy_greedy)
+            np.testing.assert_array_equal(model.policy.predict(obs.numpy().astype(np.float64))[0], numpy_greedy)
         model.policy.double()  # another dtype: torch again
         assert q_net.greedy_numpy(obs.numpy()) is None
         np.testing.assert_allclose(model.policy.predict(obs.numpy())[0], torch_greedy, rtol=1e-6, atol=1e-6)
@@ -172,14 +176,26 @@ def test_torch_func_gradients_are_those_of_backward(algo):
     for gradient, parameter in zip(gradients, model._params):
         assert gradient.abs().sum() > 0  # a real gradient, not the zeros of a stale parameter reference
         th.testing.assert_close(gradient, parameter.grad, rtol=1e-5, atol=1e-7)
-    # The target network is not differentiated, and nothing is left swapped in the modules.
-    assert all(p.grad is None for p in model.q_net_target.parameters())
+    # Nothing is left swapped in the modules.
     for p, b in zip(model._params, before):
         assert isinstance(p, nn.Parameter) and th.equal(p, b)
     assert all(a is b for a, b in zip(model.q_net.parameters(), model._params))
+    # train()'s dispatch, with the uncompiled function in place of the compiled one: torch.func sets
+    # every gradient; with a frozen parameter, backward() does the step, and the parameter gets none.
+    model._loss_and_gradients, model.loss = loss_and_gradients, "huber"
+    model.policy.optimizer.zero_grad()
+    model._loss_with_gradients(data)
+    for gradient, parameter in zip(gradients, model._params):
+        th.testing.assert_close(parameter.grad, gradient, rtol=1e-5, atol=1e-7)
+    frozen = model.q_net.mlp.biases[0]
+    frozen.requires_grad_(False)
+    model.policy.optimizer.zero_grad()
+    model._loss_with_gradients(data)
+    assert frozen.grad is None
+    th.testing.assert_close(model.q_net.mlp.weights[0].grad, gradients[0], rtol=1e-5, atol=1e-7)
 
 
-@pytest.mark.parametrize("algo", [BNAF, GBBNAF])
+@pytest.mark.parametrize("algo", [NAF, BNAF, RBBNAF, GBBNAF])
 @pytest.mark.parametrize(
     "torch_compile", [False, pytest.param(True, marks=pytest.mark.skipif(not HAS_CXX, reason="torch.compile needs g++"))]
 )
@@ -196,8 +212,8 @@ def test_same_first_updates_as_the_plain_training_step(algo, torch_compile):
     )
     # The compiled path is really the one trained with (one compiled function per process).
     assert (model._loss_function is compiled_bellman_loss()) is torch_compile
-    # BNAF compiled takes torch.func.grad of the compiled loss; GB-BNAF (autograd.grad inside) does not.
-    assert (model._loss_and_gradients is compiled_loss_and_gradients()) is (torch_compile and algo is BNAF)
+    # Compiled, torch.func.grad of the loss; not GB-BNAF, whose centre takes autograd.grad inside the loss.
+    assert (model._loss_and_gradients is compiled_loss_and_gradients()) is (torch_compile and algo is not GBBNAF)
     model.learn(40)  # fills the buffer; a few updates happen, which is fine: we start from here
     reference = copy.deepcopy(model.policy)
     reference_target = copy.deepcopy(model.policy.q_net_target)

@@ -55,9 +55,9 @@ class StackedMLP(nn.Module):
         self.biases = nn.ParameterList()
         #: Whether :meth:`forward_one` can compute in numpy (it knows the activation's numpy form).
         self.numpy_inference = type(self.activation) in NUMPY_ACTIVATIONS
-        # net -> (the parameters the views were taken of, the per-network views, their numpy views or
-        # None off the CPU), for forward_one.
-        self._inference_cache: dict[int, tuple[tuple[th.Tensor, ...], tuple[tuple[Any, Any], ...], Any]] = {}
+        # net -> [the parameters the views were taken of, their data pointers, the per-network views,
+        # numpy views of them or None until needed], for forward_one.
+        self._inference_cache: dict[int, list[Any]] = {}
         for fan_in, fan_out in itertools.pairwise(widths):
             # The same distribution as torch.nn.Linear's default initialisation, per network.
             bound = 1.0 / math.sqrt(fan_in)
@@ -96,34 +96,43 @@ class StackedMLP(nn.Module):
         if th.is_grad_enabled():
             raise RuntimeError("StackedMLP.forward_one is for inference: call it under torch.no_grad()")
         sources = (*self.weights._parameters.values(), *self.biases._parameters.values())
+        pointers = tuple(p.data_ptr() for p in sources)
         cached = self._inference_cache.get(net)
-        if cached is None or not all(map(operator.is_, cached[0], sources)):
+        if cached is None or cached[1] != pointers or not all(map(operator.is_, cached[0], sources)):
             # Views share the parameters' storage, so optimizer steps and load_state_dict(copy) show
             # through. New parameter objects (load_state_dict(assign=True), torch.func.functional_call)
-            # fail the identity check; _apply (.to(), .double()) swaps the storage and clears the cache.
+            # fail the identity check, new storage (``p.data = ...``, .to(), .double()) the pointer check.
             views = tuple((w[net], b[net, 0]) for w, b in self._layers)
-            on_cpu = sources[0].device.type == "cpu"
-            arrays = tuple((w.numpy(), b.numpy()) for w, b in views) if on_cpu else None
-            cached = self._inference_cache[net] = (sources, views, arrays)
+            cached = self._inference_cache[net] = [sources, pointers, views, None]
         if isinstance(x, np.ndarray):
-            if cached[2] is None or not self.numpy_inference or x.dtype != cached[2][0][0].dtype:
+            if not self.accepts_numpy(x.dtype):
                 raise ValueError(
                     "StackedMLP.forward_one computes numpy inputs only for CPU parameters of the same dtype and "
                     f"a ReLU or Tanh activation; got a {x.dtype} array for {sources[0].dtype} parameters on "
                     f"{sources[0].device} with {type(self.activation).__name__}"
                 )
+            if cached[3] is None:  # numpy views of the same memory, made on first use
+                cached[3] = tuple((w.numpy(), b.numpy()) for w, b in cached[2])
             activation = NUMPY_ACTIVATIONS[type(self.activation)]
-            (w, b), *hidden = cached[2]
+            (w, b), *hidden = cached[3]
             h = x @ w + b
             for w, b in hidden:
                 h = activation(h) @ w + b
             return h
-        (w, b), *hidden = cached[1]
+        (w, b), *hidden = cached[2]
         h = th.matmul(x, w) + b
         activation = self.activation.forward  # no hooks on this internal module: skip Module.__call__
         for w, b in hidden:
             h = th.addmm(b, activation(h), w)
         return h
+
+    def accepts_numpy(self, dtype: np.dtype | type = np.float32) -> bool:
+        """Whether :meth:`forward_one` can compute a numpy array of ``dtype``: a ReLU or Tanh
+        activation and parameters of that dtype (float32 or float64) on the CPU."""
+        weight = next(iter(self.weights._parameters.values()))
+        numpy_dtype = {th.float32: np.float32, th.float64: np.float64}.get(weight.dtype)
+        on_cpu = weight.device.type == "cpu"
+        return self.numpy_inference and on_cpu and numpy_dtype is not None and np.dtype(dtype) == numpy_dtype
 
     @property
     def _layers(self) -> tuple[tuple[th.Tensor, th.Tensor], ...]:
@@ -132,10 +141,6 @@ class StackedMLP(nn.Module):
         # module (~250 us). Never cached, so that whatever holds the parameters now is what is used
         # (torch.func.functional_call swaps the entries of these dicts).
         return tuple(zip(self.weights._parameters.values(), self.biases._parameters.values()))  # type: ignore[arg-type]
-
-    def _apply(self, fn, recurse=True):  # type: ignore[no-untyped-def]
-        self._inference_cache = {}  # the parameters get new storage
-        return super()._apply(fn, recurse)
 
     def __setstate__(self, state: dict) -> None:
         super().__setstate__(state)

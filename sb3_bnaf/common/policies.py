@@ -118,8 +118,7 @@ class QuadraticQNetwork(nn.Module):
         :meth:`greedy`) for a centre made from grad_x V, another features extractor or activation,
         or networks that are not float32 on the CPU. Call it under ``torch.no_grad()``.
         """
-        low = self.head.low  # .to() and .double() convert it with the networks: their device and dtype
-        if not self._numpy_greedy or low.dtype != th.float32 or low.device.type != "cpu":
+        if not (self._numpy_greedy and self.mlp.accepts_numpy(np.float32) and self.head.low.device.type == "cpu"):
             return None
         features = np.asarray(obs, dtype=np.float32).reshape(len(obs), -1)  # FlattenExtractor, as a view
         raw_centre = self.mlp.forward_one(features, self._centre_index)  # type: ignore[arg-type]
@@ -279,6 +278,13 @@ class QuadraticPolicy(BasePolicy):
         self.q_net_target.requires_grad_(False)
         self.q_net_target.train(False)
         self.optimizer = self.optimizer_class(self.q_net.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
+        # predict() computes the greedy action in numpy only where it is this package's own formula:
+        # a subclass that overrides how the greedy action is made keeps its override.
+        self._greedy_is_ours = (
+            type(self)._predict is QuadraticPolicy._predict
+            and type(self).greedy_actions is QuadraticPolicy.greedy_actions
+            and type(self.q_net).greedy is QuadraticQNetwork.greedy
+        )
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
         data = super()._get_constructor_parameters()
@@ -356,7 +362,7 @@ class QuadraticPolicy(BasePolicy):
         self.set_training_mode(False)
         observation = observation.reshape(-1, *space.shape)
         with th.no_grad():
-            actions = self.q_net.greedy_numpy(observation)
+            actions = self.q_net.greedy_numpy(observation) if self._greedy_is_ours else None
             if actions is None:
                 # The head's buffer gives the device; SB3's `device` property walks all parameters (~30 us).
                 obs_tensor = th.as_tensor(observation, device=self.q_net.head.low.device)

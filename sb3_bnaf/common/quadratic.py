@@ -84,8 +84,6 @@ class QuadraticHead(nn.Module):
         self._squash: Callable[[th.Tensor, th.Tensor, th.Tensor], th.Tensor] = tanh_box if squash == "tanh" else clip_box
         self.register_buffer("low", th.as_tensor(np.asarray(low), dtype=th.float32))
         self.register_buffer("high", th.as_tensor(np.asarray(high), dtype=th.float32))
-        # The box as float32 arrays too, for squashing numpy arrays (the box is the action space's: fixed).
-        self._bounds_array = (self.low.numpy().copy(), self.high.numpy().copy())
 
     @property
     def action_centre(self) -> th.Tensor:
@@ -98,9 +96,9 @@ class QuadraticHead(nn.Module):
         return (self.high - self.low) / 2
 
     def squash(self, nu: Array) -> Array:
-        """Map an unconstrained vector into U (a tensor, or a float32 numpy array)."""
+        """Map an unconstrained vector into U (a tensor, or a numpy array with the head on the CPU)."""
         if isinstance(nu, np.ndarray):
-            return self._squash(nu, *self._bounds_array)
+            return self._squash(nu, self.low.numpy(), self.high.numpy())  # views: a loaded box shows through
         return self._squash(nu, self.low, self.high)
 
     def centre_and_greedy(self, raw_centre: Array) -> tuple[Array, Array]:

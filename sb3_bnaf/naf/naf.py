@@ -68,6 +68,7 @@ class BellmanLoss(nn.Module):
         self.online_parameter_names = tuple(f"q_net.{name}" for name, _ in q_net.named_parameters())
 
     def forward(self, replay_data: ReplayBufferSamples, gamma: float, loss: str) -> tuple[th.Tensor, QuadraticParts]:
+        """:func:`bellman_loss` of the two networks on a batch."""
         return bellman_loss(self.q_net, self.q_net_target, replay_data, gamma, loss)
 
 
@@ -125,8 +126,9 @@ class NAF(OffPolicyAlgorithm):
     :param n_steps: n-step returns (1 by default)
     :param loss: ``"mse"`` (default) or ``"huber"``
     :param max_grad_norm: clip the gradient norm to this value (None: no clipping)
-    :param torch_compile: compile the loss with ``torch.compile`` (measured 1.1-1.55x the steps/s of the eager
-        path on CPU, least for GB-BNAF; the first update of a process compiles for 8-30 s; needs a C++ compiler)
+    :param torch_compile: compile the update with ``torch.compile``: the loss and, by ``torch.func.grad``, its
+        gradient in one graph (GB-BNAF: the loss, then ``backward()``). See docs/benchmark/THROUGHPUT.md for the
+        measured gain on CPU; the first update of a process compiles for 8-30 s; needs a C++ compiler
     :param stats_window_size: window for the rollout statistics
     :param tensorboard_log: the log location for tensorboard (if None, no logging)
     :param policy_kwargs: additional arguments for the policy (``net_arch``, ``squash``, ...)
@@ -288,7 +290,9 @@ class NAF(OffPolicyAlgorithm):
 
     def _loss_with_gradients(self, replay_data: ReplayBufferSamples) -> tuple[th.Tensor, QuadraticParts]:
         """The loss and the parts of Q on a batch, with the loss's gradient in the parameters' ``.grad``."""
-        if self._loss_and_gradients is not None:
+        # torch.func.grad differentiates every parameter it is given: a frozen one (requires_grad
+        # False) would get a gradient and be stepped, so then autograd's backward() does it.
+        if self._loss_and_gradients is not None and all(p.requires_grad for p in self._params):
             loss, parts, gradients = self._loss_and_gradients(
                 self._bellman_loss_module, tuple(p.detach() for p in self._params), replay_data, self.gamma, self.loss
             )

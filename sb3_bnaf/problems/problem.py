@@ -117,19 +117,13 @@ class ControlAffineProblem:
                 )
             set_(self, "_constant_r", r)
             set_(self, "_constant_r_rows", tuple(tuple(float(v) for v in row) for row in r))
-            set_(self, "_constant_r_tensor", th.as_tensor(r))
+            set_(self, "_constant_r_tensor", th.tensor(r))  # a copy: r may be the caller's array
         for labels, size, what in ((self.state_labels, n, "state_labels"), (self.control_labels, m, "control_labels")):
             if labels is not None and len(labels) != size:
                 raise ValueError(f"{self.name}: {what} must have {size} entries, got {len(labels)}")
         self._validate_at(0.0, self.initial_state)
         for array in (self.low, self.high, self.initial_state):
             array.setflags(write=False)  # shared by every environment of the problem: read-only
-
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        # Unpickling (e.g. the problem in a saved model's policy_kwargs): the derived fields are
-        # recomputed, so that a problem pickled by an older version gets the ones it lacks.
-        self.__dict__.update(state)
-        self.__post_init__()
 
     def __copy__(self) -> ControlAffineProblem:
         return self
