@@ -16,12 +16,12 @@ The variants alternate (A B A B ...); the median microseconds per update of each
 from __future__ import annotations
 
 import argparse
-import statistics
 import time
 
 import torch as th
+from update_ab import alternating_microseconds, print_medians, trained_pendulum_model  # this folder
 
-from sb3_bnaf import BNAF, DecayingOrnsteinUhlenbeckNoise
+from sb3_bnaf import BNAF
 from sb3_bnaf.common.numerics import flush_denormals
 from sb3_bnaf.naf.naf import compiled_bellman_loss
 
@@ -31,15 +31,7 @@ def main() -> None:
     parser.add_argument("--updates", type=int, default=300)
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
-    th.set_num_threads(1)
-    model = BNAF(
-        "MlpPolicy",
-        "sb3_bnaf/Pendulum-v0",
-        action_noise=DecayingOrnsteinUhlenbeckNoise(action_dim=1),
-        seed=0,
-        torch_compile=True,
-    )
-    model.learn(1000)
+    model = trained_pendulum_model(BNAF)
     q_net, q_net_target = model.q_net, model.q_net_target
     params, target_params = list(q_net.parameters()), list(q_net_target.parameters())
     fused_adam = model.policy.optimizer
@@ -67,25 +59,14 @@ def main() -> None:
         loss.backward()
         step_and_polyak()
 
-    def microseconds(update) -> float:
-        for _ in range(20):
-            update()
-        start = time.perf_counter()
-        for _ in range(args.updates):
-            update()
-        return (time.perf_counter() - start) / args.updates * 1e6
-
     with flush_denormals():
         start = time.perf_counter()
         update_b()
         print(f"# first call of B (compiles the optimizer step): {time.perf_counter() - start:.1f} s")
-        results: dict[str, list[float]] = {"A fused Adam + foreach lerp": [], "B compiled Adam + lerp": []}
-        for _ in range(args.repeats):
-            for name, update in zip(results, (update_a, update_b)):
-                results[name].append(microseconds(update))
+        variants = {"A fused Adam + foreach lerp": update_a, "B compiled Adam + lerp": update_b}
+        results = alternating_microseconds(variants, args.updates, args.repeats)
     print(f"# {args.updates} updates x {args.repeats} repeats, alternating; 1 torch thread; loss compiled in both")
-    for name, values in results.items():
-        print(f"{name}: median {statistics.median(values):.0f} us per update  {[round(v) for v in values]}")
+    print_medians(results, "update")
 
 
 if __name__ == "__main__":

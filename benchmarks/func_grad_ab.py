@@ -19,12 +19,11 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import time
 
 import torch as th
+from update_ab import alternating_microseconds, print_medians, trained_pendulum_model  # this folder
 
 import sb3_bnaf
-from sb3_bnaf import DecayingOrnsteinUhlenbeckNoise
 from sb3_bnaf.common.numerics import flush_denormals
 from sb3_bnaf.naf.naf import compiled_bellman_loss, compiled_loss_and_gradients
 
@@ -37,15 +36,7 @@ def main() -> None:
     parser.add_argument("--updates", type=int, default=300)
     parser.add_argument("--repeats", type=int, default=7)
     args = parser.parse_args()
-    th.set_num_threads(1)
-    model = ALGOS[args.algo](
-        "MlpPolicy",
-        "sb3_bnaf/Pendulum-v0",
-        action_noise=DecayingOrnsteinUhlenbeckNoise(action_dim=1),
-        seed=0,
-        torch_compile=True,
-    )
-    model.learn(1000)
+    model = trained_pendulum_model(ALGOS[args.algo])
     q_net, q_net_target, params = model.q_net, model.q_net_target, model._params
     batch = model.replay_buffer.sample(128)
     loss_function, loss_and_gradients = compiled_bellman_loss(), compiled_loss_and_gradients()
@@ -61,14 +52,6 @@ def main() -> None:
         for parameter, gradient in zip(params, gradients):
             parameter.grad = gradient
 
-    def microseconds(gradient) -> float:
-        for _ in range(20):
-            gradient()
-        start = time.perf_counter()
-        for _ in range(args.updates):
-            gradient()
-        return (time.perf_counter() - start) / args.updates * 1e6
-
     with flush_denormals():
         gradient_a()  # compiles A (learn() compiled B)
         a_gradients = [p.grad.clone() for p in params]
@@ -77,12 +60,9 @@ def main() -> None:
         print(f"# {args.algo}, torch {th.__version__}, 1 torch thread, {args.updates} updates x {args.repeats} repeats")
         largest = max((a - b).abs().max().item() for a, b in zip(a_gradients, b_gradients))
         print(f"largest difference between the two gradients: {largest:.3g}")
-        timings: dict[str, list[float]] = {"A: compiled loss + backward()": [], "B: compiled torch.func.grad": []}
-        for _ in range(args.repeats):
-            for name, gradient in zip(timings, (gradient_a, gradient_b)):
-                timings[name].append(microseconds(gradient))
-    for name, values in timings.items():
-        print(f"{name}: median {statistics.median(values):.0f} us per gradient, repeats {[round(v) for v in values]}")
+        variants = {"A: compiled loss + backward()": gradient_a, "B: compiled torch.func.grad": gradient_b}
+        timings = alternating_microseconds(variants, args.updates, args.repeats)
+    print_medians(timings, "gradient")
     a, b = (statistics.median(values) for values in timings.values())
     print(f"B takes {b / a:.2f} of A's time")
 
