@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import os
 import runpy
+import shutil
 from pathlib import Path
 
 import gymnasium as gym
@@ -253,3 +255,24 @@ def test_saved_model_refers_to_the_paper_problem(tmp_path):
     model.save(tmp_path / "rb")
     loaded = RBBNAF.load(tmp_path / "rb")
     assert loaded.policy.problem is sb3_bnaf.problems.VAN_DER_POL
+
+
+@pytest.mark.skipif(shutil.which(os.environ.get("CXX", "g++")) is None, reason="torch.compile needs g++")
+def test_torch_compile_with_create_graph_trains_with_the_eager_loss():
+    """GB-BNAF's create_graph=True differentiates grad_x V, which a compiled graph cannot: eager loss, and a warning."""
+    from sb3_bnaf.naf.naf import bellman_loss
+
+    with pytest.warns(UserWarning, match="create_graph=True"):
+        model = GBBNAF(
+            "MlpPolicy",
+            VDP,
+            seed=0,
+            batch_size=32,
+            torch_compile=True,
+            policy_kwargs=dict(net_arch=[16, 16], create_graph=True),
+            device="cpu",
+        )
+    assert model._loss_function is bellman_loss and model._loss_and_gradients is None
+    before = [p.detach().clone() for p in model.q_net.parameters()]
+    model.learn(80)  # failed in the first update when the loss was compiled
+    assert any(not th.equal(a, b) for a, b in zip(before, model.q_net.parameters()))

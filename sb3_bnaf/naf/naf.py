@@ -6,6 +6,7 @@ import functools
 import numbers
 import os
 import shutil
+import warnings
 from collections.abc import Callable
 from typing import Any, ClassVar, TypeVar
 
@@ -231,11 +232,21 @@ class NAF(OffPolicyAlgorithm):
         super()._setup_model()
         self.q_net = self.policy.q_net
         self.q_net_target = self.policy.q_net_target
+        compile_loss = self.torch_compile
+        if compile_loss and getattr(self.q_net.centre_source, "create_graph", False):
+            # The loss would differentiate the compiled graph's backward (grad_x V with create_graph),
+            # which AOTAutograd does not support: it fails in the first update. The eager loss is the same.
+            warnings.warn(
+                f"{type(self).__name__}: torch_compile=True is not used with create_graph=True "
+                "(torch.compile cannot differentiate through grad_x V); training with the eager loss",
+                stacklevel=2,
+            )
+            compile_loss = False
         # torch.compile fuses the loss's forward and backward (one graph instead of ~100 small ops).
-        self._loss_function = compiled_bellman_loss() if self.torch_compile else bellman_loss
+        self._loss_function = compiled_bellman_loss() if compile_loss else bellman_loss
         # Compiled, torch.func.grad makes forward and backward one graph. Not for a centre made from
         # grad_x V (GB-BNAF), which torch.autograd.grad computes inside the loss.
-        use_func_grad = self.torch_compile and not self.q_net.centre_source.needs_value_gradient
+        use_func_grad = compile_loss and not self.q_net.centre_source.needs_value_gradient
         self._loss_and_gradients = compiled_loss_and_gradients() if use_func_grad else None
         self._bellman_loss_module = BellmanLoss(self.q_net, self.q_net_target)
         self._params = list(self.q_net.parameters())
