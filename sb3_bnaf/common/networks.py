@@ -66,7 +66,12 @@ class StackedMLP(nn.Module):
 
     @property
     def dtype(self) -> th.dtype:
-        return self._layers[0][0].dtype
+        return self._first_weight.dtype
+
+    @property
+    def _first_weight(self) -> th.Tensor:
+        # Read from the ParameterList's dict, as _layers does (features() asks for the dtype every call).
+        return next(iter(self.weights._parameters.values()))  # type: ignore[return-value]
 
     @property
     def num_nets(self) -> int:
@@ -129,7 +134,7 @@ class StackedMLP(nn.Module):
     def accepts_numpy(self, dtype: np.dtype | type = np.float32) -> bool:
         """Whether :meth:`forward_one` can compute a numpy array of ``dtype``: a ReLU or Tanh
         activation and parameters of that dtype (float32 or float64) on the CPU."""
-        weight = next(iter(self.weights._parameters.values()))
+        weight = self._first_weight
         numpy_dtype = {th.float32: np.float32, th.float64: np.float64}.get(weight.dtype)
         on_cpu = weight.device.type == "cpu"
         return self.numpy_inference and on_cpu and numpy_dtype is not None and np.dtype(dtype) == numpy_dtype
