@@ -4,20 +4,33 @@ Every flag of ``rl_zoo3 train`` works unchanged (``--algo``, ``--env``, ``-n``, 
 ``--seed``, ``--eval-freq``, ``-P``, ``-optimize``, ``--storage``, ``-params``, ...); the
 additions are the algorithms ``naf``, ``bnaf``, ``rb_bnaf``, ``gb_bnaf``, the project's
 hyperparameter files, the decaying Ornstein-Uhlenbeck noise and the optimality gap in the
-evaluation logs (see :mod:`sb3_bnaf.zoo` and ``docs/ZOO.md``). Example::
+evaluation logs (see :mod:`sb3_bnaf.zoo` and ``docs/ZOO.md``). One flag is added to the Zoo's:
+
+``--objective-window K``
+    With ``-optimize``: a trial's value (and each report to the pruner) is the mean greedy return
+    of its last K evaluations (of ``--n-evaluations``), not the last one alone (default 1, the
+    Zoo's objective).
+
+Example::
 
     python -m sb3_bnaf.train --algo gb_bnaf --env sb3_bnaf/VanDerPol-v0 -n 20000 -P --num-threads 1
 """
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import sys
 from collections.abc import Iterator, Sequence
 
 from sb3_bnaf.zoo import patched_experiment_manager, register
 
-__all__ = ["main", "patched_argv"]
+__all__ = ["main", "patched_argv", "split_arguments"]
+
+_OWN_HELP = """sb3_bnaf's addition to the Zoo's arguments below:
+  --objective-window K  with -optimize: a trial's value is the mean greedy return of its last K
+                        evaluations (1 <= K <= --n-evaluations; default 1, the Zoo's last evaluation)
+"""
 
 
 @contextlib.contextmanager
@@ -38,6 +51,22 @@ def patched_argv(prog: str, argv: Sequence[str] | None) -> Iterator[None]:
         sys.argv = saved
 
 
+def split_arguments(argv: Sequence[str], prog: str) -> tuple[argparse.Namespace, list[str]]:
+    """This package's own flags (``--objective-window``), and the rest for the Zoo's parser.
+
+    A bad value exits with status 2 and a message naming the flag, as argparse does.
+    """
+    # No abbreviations: a prefix of one of the Zoo's flags must reach the Zoo's parser untouched.
+    parser = argparse.ArgumentParser(prog=prog, add_help=False, allow_abbrev=False)
+    parser.add_argument("--objective-window", type=int, default=1, metavar="K")
+    own, rest = parser.parse_known_args(list(argv))
+    if own.objective_window < 1:
+        parser.error(f"argument --objective-window: must be an integer >= 1, got {own.objective_window}")
+    if own.objective_window != 1 and not {"-optimize", "--optimize-hyperparameters"} & set(rest):
+        parser.error("argument --objective-window: only applies to a study (-optimize / --optimize-hyperparameters)")
+    return own, rest
+
+
 def main(argv: Sequence[str] | None = None, prog: str = "python -m sb3_bnaf.train") -> int:
     """Run the Zoo's ``train`` with this package's algorithms registered.
 
@@ -55,8 +84,11 @@ def main(argv: Sequence[str] | None = None, prog: str = "python -m sb3_bnaf.trai
     """
     import rl_zoo3.train
 
+    own, zoo_argv = split_arguments(sys.argv[1:] if argv is None else argv, prog)
+    if "-h" in zoo_argv or "--help" in zoo_argv:
+        print(_OWN_HELP)
     register()  # before the Zoo's parser reads ALGOS for its --algo choices
-    with patched_experiment_manager(), patched_argv(prog, argv):
+    with patched_experiment_manager(own.objective_window), patched_argv(prog, zoo_argv):
         rl_zoo3.train.train()
     return 0
 

@@ -13,7 +13,9 @@ with what the paper's setting needs and the Zoo lacks:
 * the optimality gap: on the problems with a stored optimal value J*
   (:func:`sb3_bnaf.optimal.reference_value`), the evaluation callback also logs
   ``eval/optimal_value`` and ``eval/optimality_gap`` (J* minus the mean evaluation return);
-* a clearer error when a hyperparameter file has no entry for the environment.
+* a clearer error when a hyperparameter file has no entry for the environment;
+* an optional objective over the last evaluations of a trial (``objective_window``,
+  ``--objective-window`` of ``python -m sb3_bnaf.train``) instead of the Zoo's last evaluation alone.
 
 ``python -m sb3_bnaf.train`` / ``python -m sb3_bnaf.enjoy`` (or ``sb3-bnaf train|enjoy``) are the
 Zoo's scripts with all this in place; see ``docs/ZOO.md``.
@@ -22,6 +24,7 @@ Zoo's scripts with all this in place; see ``docs/ZOO.md``.
 from __future__ import annotations
 
 import contextlib
+import functools
 import importlib.resources
 import math
 import random
@@ -33,6 +36,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import optuna
+import rl_zoo3.callbacks
 import rl_zoo3.exp_manager
 import rl_zoo3.hyperparams_opt
 import rl_zoo3.utils
@@ -50,6 +54,8 @@ __all__ = [
     "PROJECT_ALGOS",
     "ExperimentManager",
     "OptimalityGapEvalCallback",
+    "WindowedTrialEvalCallback",
+    "check_objective_window",
     "convert_naf_params",
     "episode_length",
     "hyperparams_file",
@@ -232,6 +238,65 @@ class OptimalityGapEvalCallback(EvalCallback):
         return continue_training
 
 
+def check_objective_window(window: int, n_evaluations: int | None = None) -> int:
+    """``window`` as an int after checking it: 1 <= window (<= n_evaluations where that is known).
+
+    :raises ValueError: naming ``objective_window`` and the allowed range.
+    """
+    if isinstance(window, bool) or not isinstance(window, (int, np.integer)) or window < 1:
+        raise ValueError(f"objective_window must be an integer >= 1 (evaluations averaged), got {window!r}")
+    if n_evaluations is not None and window > n_evaluations:
+        raise ValueError(
+            f"objective_window must be in [1, n_evaluations = {n_evaluations}] (a trial makes {n_evaluations} "
+            f"evaluations), got {window}; raise --n-evaluations or lower --objective-window"
+        )
+    return int(window)
+
+
+class _WindowedEvaluation(EvalCallback):
+    """An ``EvalCallback`` whose ``last_mean_reward`` is the mean of its last ``window`` evaluations.
+
+    It sits between the Zoo's ``TrialEvalCallback`` and ``EvalCallback`` in the method order (see
+    :class:`WindowedTrialEvalCallback`), so the Zoo's own ``_on_step`` reports the averaged value
+    to the trial and its objective returns it, without a copy of either.
+    """
+
+    window: int = 1
+    evaluation_means: list[float]
+
+    def _on_step(self) -> bool:
+        evaluating = self.eval_freq > 0 and self.n_calls % self.eval_freq == 0
+        continue_training = super()._on_step()
+        if evaluating:
+            self.evaluation_means.append(float(self.last_mean_reward))
+            self.last_mean_reward = float(np.mean(self.evaluation_means[-self.window :]))
+        return continue_training
+
+
+class WindowedTrialEvalCallback(rl_zoo3.callbacks.TrialEvalCallback, _WindowedEvaluation):
+    """The Zoo's trial evaluation, reporting the mean of the last ``window`` evaluations.
+
+    The greedy return of these problems swings from one evaluation to the next (one deterministic
+    episode is exact, but the policy keeps changing), and the Zoo's objective is the last
+    evaluation alone: a study then picks settings whose final episode was lucky
+    (``docs/benchmark/TUNING.md`` §4E). Averaging the last ``window`` evaluations scores where a
+    run has settled instead. Each report to the pruner is the mean of the evaluations so far,
+    at most ``window`` of them; ``window=1`` is the Zoo's behaviour exactly.
+
+    :param args: The Zoo's ``TrialEvalCallback`` arguments (``eval_env``, ``trial``, ...).
+    :param window: How many of the latest evaluations the reported value averages (>= 1).
+    :param kwargs: The Zoo's ``TrialEvalCallback`` keyword arguments.
+    """
+
+    def __init__(self, *args: Any, window: int = 1, **kwargs: Any) -> None:
+        self.window = check_objective_window(window)
+        super().__init__(*args, **kwargs)
+        #: The raw mean evaluation return of every evaluation so far, in order.
+        self.evaluation_means: list[float] = []
+        # Kept with the trial in the storage, so that its value can be read correctly later (trial_entry).
+        self.trial.set_user_attr("objective_window", self.window)
+
+
 # ============================================================================ experiment manager
 class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
     """The Zoo's experiment manager with the project's hyperparameter files, noise and gap logging.
@@ -245,10 +310,16 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
       ``noise_theta`` (0.15) and ``noise_final_factor`` (0.01);
     * the evaluation callback (``--eval-freq``) also logs J* and the optimality gap where J* is known;
     * a missing environment in a hyperparameter file is reported with the file and the
-      environments it does cover.
+      environments it does cover;
+    * with ``objective_window`` = K > 1, a trial's value (and each report to the pruner) is the
+      mean of its last K evaluations (:class:`WindowedTrialEvalCallback`), not the last one.
+
+    :param objective_window: Evaluations a trial's value averages (keyword only; 1, the Zoo's
+        objective, by default; at most ``n_evaluations``).
     """
 
-    def __init__(self, args: Any, algo: str, env_id: str, *positional: Any, **kwargs: Any) -> None:
+    def __init__(self, args: Any, algo: str, env_id: str, *positional: Any, objective_window: int = 1, **kwargs: Any) -> None:
+        self.objective_window = check_objective_window(objective_window)
         # The Zoo passes ``config`` by keyword; fill it in before the Zoo resolves its default.
         if kwargs.get("config") is None:
             kwargs["config"] = default_config(algo, env_id)
@@ -310,10 +381,24 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
 
     # ------------------------------------------------------------------------- optimisation
     def hyperparameters_optimization(self) -> None:
-        """The Zoo's optimisation, after making sure an RDB storage's schema exists (:func:`initialise_rdb_storage`)."""
+        """The Zoo's optimisation, after making sure an RDB storage's schema exists (:func:`initialise_rdb_storage`).
+
+        With ``objective_window`` > 1 the Zoo's objective builds :class:`WindowedTrialEvalCallback`
+        in place of its ``TrialEvalCallback`` (for the whole study, so that Optuna's parallel jobs
+        all see the same one).
+        """
+        check_objective_window(self.objective_window, self.n_evaluations)
         if self.storage is not None and not self.storage.endswith(".log"):
             initialise_rdb_storage(self.storage)
-        super().hyperparameters_optimization()
+        if self.objective_window == 1:
+            super().hyperparameters_optimization()
+            return
+        original = rl_zoo3.exp_manager.TrialEvalCallback
+        rl_zoo3.exp_manager.TrialEvalCallback = functools.partial(WindowedTrialEvalCallback, window=self.objective_window)
+        try:
+            super().hyperparameters_optimization()
+        finally:
+            rl_zoo3.exp_manager.TrialEvalCallback = original
 
     # ---------------------------------------------------------------------------- callbacks
     def create_callbacks(self) -> None:
@@ -490,9 +575,13 @@ def trial_entry(study: optuna.Study, algo: str, env_id: str, episodes: int, tria
     entry.update(converted, policy_kwargs=f"dict({policy_kwargs})")
     entry["n_timesteps"] = int(episodes) * episode_length(env_id)
     completed = sum(t.state == optuna.trial.TrialState.COMPLETE for t in study.trials)
+    window = int(trial.user_attrs.get("objective_window", 1))
+    value_is = "the greedy return at the trial's end"
+    if window > 1:
+        value_is = f"the mean greedy return of its last {window} evaluations"
     header = (
-        f"# {env_id}: trial {trial.number} of the Optuna study {study.study_name!r}, value {trial.value:.6g} (the\n"
-        f"# greedy return at the trial's end; {completed} of {len(study.trials)} trials completed).\n"
+        f"# {env_id}: trial {trial.number} of the Optuna study {study.study_name!r}, value {trial.value:.6g} (\n"
+        f"# {value_is}; {completed} of {len(study.trials)} trials completed).\n"
     )
     return header + yaml.safe_dump({env_id: entry}, sort_keys=False)
 
@@ -511,13 +600,17 @@ def register() -> None:
 
 
 @contextlib.contextmanager
-def patched_experiment_manager() -> Iterator[None]:
-    """Within the block, ``rl_zoo3.train`` builds this module's :class:`ExperimentManager`."""
+def patched_experiment_manager(objective_window: int = 1) -> Iterator[None]:
+    """Within the block, ``rl_zoo3.train`` builds this module's :class:`ExperimentManager`.
+
+    :param objective_window: passed on to it (see :class:`ExperimentManager`).
+    """
     import rl_zoo3.train
 
     register()
     original = rl_zoo3.train.ExperimentManager
-    rl_zoo3.train.ExperimentManager = ExperimentManager  # type: ignore[misc]
+    manager = functools.partial(ExperimentManager, objective_window=check_objective_window(objective_window))
+    rl_zoo3.train.ExperimentManager = manager  # type: ignore[misc]
     try:
         yield
     finally:

@@ -30,6 +30,8 @@ from sb3_bnaf.zoo import (
     ALGO_CLASSES,
     DECAYING_OU,
     ExperimentManager,
+    WindowedTrialEvalCallback,
+    check_objective_window,
     convert_naf_params,
     default_config,
     episode_length,
@@ -211,6 +213,7 @@ def test_a_trial_becomes_a_tuned_hyperparameter_file(tmp_path: Path) -> None:
     text = trial_entry(load_study(storage, "s"), "gb_bnaf", "sb3_bnaf/VanDerPol-v0", episodes=40)
     assert text.startswith("# sb3_bnaf/VanDerPol-v0: trial 1 of the Optuna study 's', value -0.5")
     assert "3 of 4 trials completed" in text
+    assert "the greedy return at the trial's end" in text  # no objective_window recorded: the Zoo's objective
     assert "noise_decay_episodes" not in text  # the file's 1000 episodes would contradict the trial's fraction
     with pytest.raises(ValueError, match="trial 3 of 's' is FAIL"):
         trial_entry(study, "gb_bnaf", "sb3_bnaf/VanDerPol-v0", episodes=40, trial_id=3)
@@ -399,6 +402,96 @@ def test_optimize(tmp_path: Path, algo: str) -> None:
     assert ("squash" in params) == (algo != "naf")
     assert ("create_graph" in params) == (algo == "gb_bnaf")
     assert list((tmp_path / algo).glob("report_*.csv"))  # the Zoo's report (pandas)
+
+
+# ============================================================ objective over the last evaluations
+@pytest.mark.parametrize("window", [1, 3])
+def test_windowed_trial_callback_reports_the_mean_of_the_last_evaluations(tmp_path: Path, window: int) -> None:
+    """Each report is the mean of the latest ``window`` raw evaluations, which SB3 records itself."""
+    import gymnasium as gym
+    from stable_baselines3.common.monitor import Monitor
+
+    study = optuna.create_study(direction="maximize")
+    trial = study.ask()
+    # Training from the first steps on, so the greedy policy (and its return) changes between evaluations.
+    model = NAF("MlpPolicy", "sb3_bnaf/Pendulum-v0", learning_starts=2, batch_size=2, learning_rate=0.05, seed=0)
+    callback = WindowedTrialEvalCallback(
+        Monitor(gym.make("sb3_bnaf/Pendulum-v0")), trial, n_eval_episodes=1, eval_freq=1, log_path=str(tmp_path), window=window
+    )
+    model.learn(6, callback=callback)
+    raw = [float(np.mean(returns)) for returns in callback.evaluations_results]  # SB3's own log of each evaluation
+    assert len(raw) == 6 and len(set(raw)) > 1, raw
+    assert callback.evaluation_means == pytest.approx(raw, abs=0)
+    reported = [trial.storage.get_trial(trial._trial_id).intermediate_values[step] for step in range(1, 7)]
+    expected = [np.mean(raw[max(0, k + 1 - window) : k + 1]) for k in range(6)]
+    assert reported == pytest.approx(expected, rel=1e-12)
+    assert callback.last_mean_reward == pytest.approx(expected[-1], rel=1e-12)
+    assert trial.storage.get_trial(trial._trial_id).user_attrs["objective_window"] == window
+
+
+def test_objective_window_checks() -> None:
+    assert check_objective_window(4, n_evaluations=4) == 4
+    for bad in (0, -1, 1.5, True, "2"):
+        with pytest.raises(ValueError, match=r"objective_window must be an integer >= 1"):
+            check_objective_window(bad)
+    with pytest.raises(ValueError, match=r"objective_window must be in \[1, n_evaluations = 3\].*got 4"):
+        check_objective_window(4, n_evaluations=3)
+    with pytest.raises(ValueError, match="objective_window"):
+        ExperimentManager(argparse.Namespace(), "naf", "sb3_bnaf/Pendulum-v0", "logs", objective_window=0)
+
+
+@pytest.mark.parametrize(
+    ("flags", "message"),
+    [
+        (["--objective-window", "0", "-optimize"], "must be an integer >= 1, got 0"),
+        (["--objective-window", "2"], "only applies to a study"),
+        (["--objective-window", "x", "-optimize"], "invalid int value"),
+    ],
+)
+def test_objective_window_flag_errors(capsys: pytest.CaptureFixture, flags: list[str], message: str) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        cli_main(["train", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", *flags])
+    assert exit_info.value.code == 2
+    assert "--objective-window" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        cli_main(["train", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", *flags])
+    assert message in capsys.readouterr().err
+
+
+def test_help_names_the_objective_window(capsys: pytest.CaptureFixture) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        cli_main(["train", "--help"])
+    assert exit_info.value.code == 0
+    out = capsys.readouterr().out
+    assert "--objective-window K" in out and "--n-evaluations" in out  # ours, then the Zoo's own help
+
+
+def test_objective_window_longer_than_the_evaluations(tmp_path: Path) -> None:
+    args = ["train", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", "-n", "100", "-f", str(tmp_path), "-optimize"]
+    args += ["--n-trials", "1", "--n-evaluations", "2", "--objective-window", "3", "--no-optim-plots", "--verbose", "0"]
+    with pytest.raises(ValueError, match=r"objective_window must be in \[1, n_evaluations = 2\]"):
+        cli_main(args)
+
+
+def test_optimize_with_an_objective_window(tmp_path: Path) -> None:
+    """Through the Zoo's own -optimize: the trial's value is its last report, the mean of its last 2 evaluations."""
+    storage, load_study = _storage("journal", tmp_path)
+    args = ["train", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", "-n", "300", "-f", str(tmp_path), "--seed", "0"]
+    args += ["-optimize", "--n-trials", "1", "--n-evaluations", "3", "--eval-episodes", "1", "--no-optim-plots"]
+    args += ["--objective-window", "2", "--pruner", "none", "--storage", storage, "--study-name", "w", "--verbose", "0"]
+    args += ["-params", "learning_starts:2", "--num-threads", "1"]
+    assert cli_main(args) == 0
+    (trial,) = load_study("w").trials
+    assert trial.state == TrialState.COMPLETE
+    assert trial.user_attrs["objective_window"] == 2
+    assert sorted(trial.intermediate_values) == [1, 2, 3]
+    assert trial.value == trial.intermediate_values[3]
+    entry = trial_entry(load_study("w"), "naf", "sb3_bnaf/Pendulum-v0", episodes=10)
+    assert "the mean greedy return of its last 2 evaluations" in entry
+    import rl_zoo3.callbacks
+    import rl_zoo3.exp_manager
+
+    assert rl_zoo3.exp_manager.TrialEvalCallback is rl_zoo3.callbacks.TrialEvalCallback  # put back afterwards
 
 
 def _storage(kind: str, tmp_path: Path) -> tuple[str, Callable[[str], optuna.Study]]:
