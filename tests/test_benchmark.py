@@ -8,6 +8,7 @@ import shutil
 from pathlib import Path
 
 import pytest
+import yaml
 
 from sb3_bnaf.benchmark import (
     RunSpec,
@@ -21,6 +22,7 @@ from sb3_bnaf.benchmark import (
     target_lines,
     update_readme,
 )
+from sb3_bnaf.optimal import reference_value
 
 
 def _load_script(name: str):
@@ -175,3 +177,31 @@ def test_compare_runs_keeps_finished_runs_with_their_final_and_late_median(tmp_p
     finished = compare_runs.finished_runs(csv_path, episodes=1000)
     # The last 10 evaluations are episodes 820..1000, returns -41..-50: median -45.5.
     assert finished == {("bnaf", "sb3_bnaf/Pendulum-v0", 0): (-50.0, -45.5)}
+
+
+def test_best_settings_takes_the_best_complete_experiment_per_algorithm_and_problem(tmp_path):
+    best_settings = _load_script("best_settings")
+    env = "sb3_bnaf/VanDerPol-v0"
+
+    def write(name, finals, seeds=range(5), algo="bnaf"):
+        lines = ["algo,env,seed,episode,greedy_return"]
+        for seed in seeds:
+            lines += [f"{algo},{env},{seed},{20 * i},-9.0" for i in range(50)]
+            lines.append(f"{algo},{env},{seed},1000,{finals[seed]}")
+        (tmp_path / name).write_text("\n".join(lines) + "\n")
+
+    write("a.csv", [-0.5, -0.4, -0.3, -0.2, -0.1])  # median -0.3
+    write("b.csv", [-0.09, -0.08, -0.07, -0.06, -0.05])  # median -0.07: the best
+    write("c.csv", [-0.01] * 5, seeds=range(4))  # better, but seed 4 is missing: not a candidate
+    write("d.csv", [-0.2] * 5, algo="ddpg")
+    experiments = {name: {"settings": name[0], "doc": "here"} for name in ("a.csv", "b.csv", "c.csv", "d.csv")}
+    choices = best_settings.best_choices(experiments, tmp_path)
+    assert set(choices) == {("bnaf", env), ("ddpg", env)}
+    assert choices["bnaf", env]["experiment"] == "b.csv"
+    assert choices["bnaf", env]["median"] == pytest.approx(-0.07)
+    assert choices["bnaf", env]["late"] == pytest.approx(-9.0)  # each seed's last 10: nine -9.0 and its final
+    (tmp_path / "experiments.yml").write_text(yaml.safe_dump(experiments))
+    text = best_settings.report(tmp_path / "experiments.yml")
+    optimum = reference_value(env)
+    assert f"| {env} | bnaf | b | -0.0700 | [-0.0900, -0.0500] | {optimum + 0.07:.4f} | -9.0000 | here |" in text
+    assert f"| {env} | 1000 | bnaf | {optimum + 0.07:.4f} | 0.05 | " in text  # the targets table, RESULTS.md's
