@@ -10,7 +10,8 @@ each algorithm stand? For every (algorithm, problem) it takes, among the experim
 greedy return, and then fills the same targets table as ``RESULTS.md`` from those choices.
 
 The choice is made on the same five seeds that it reports, so these medians are optimistic
-(a selection over a handful of settings); the seed-by-seed tables are in ``TUNING.md``.
+(a selection over a handful of settings); the seed-by-seed tables are in ``TUNING.md``. On a tie
+the experiment listed first wins (``paper.csv``, the authors' settings, is listed first).
 """
 
 from __future__ import annotations
@@ -40,11 +41,14 @@ DEFAULT_OUT = Path("docs/benchmark/BEST.md")
 
 
 def complete_runs(csv_path: Path) -> dict[tuple[str, str], dict[int, list[tuple[int, float]]]]:
-    """(algo, env) -> seed -> evaluations, only where every seed of :data:`SEEDS` reached :data:`EPISODES`."""
+    """(algo, env) -> seed -> evaluations up to :data:`EPISODES`, where every seed of :data:`SEEDS` got there."""
+    if not csv_path.is_file():
+        raise FileNotFoundError(f"experiment CSV {csv_path} does not exist (listed in the experiments file)")
     by_pair: dict[tuple[str, str], dict[int, list[tuple[int, float]]]] = {}
     for (algo, env, seed), evaluations in evaluations_by_run(read_rows(csv_path)).items():
-        if seed in SEEDS and evaluations[-1][0] == EPISODES:
-            by_pair.setdefault((algo, env), {})[seed] = evaluations
+        until = [(episode, value) for episode, value in evaluations if episode <= EPISODES]
+        if seed in SEEDS and until and until[-1][0] == EPISODES:  # a longer run counts at episode EPISODES
+            by_pair.setdefault((algo, env), {})[seed] = until
     return {pair: runs for pair, runs in by_pair.items() if set(runs) == set(SEEDS)}
 
 
@@ -68,6 +72,7 @@ def best_choices(experiments: dict[str, dict[str, Any]], folder: Path) -> dict[t
 
 
 def report(experiments_file: Path) -> str:
+    """The markdown page: the chosen experiment per algorithm and problem, then the targets table."""
     experiments = yaml.safe_load(experiments_file.read_text())
     choices = best_choices(experiments, experiments_file.parent)
     lines = [

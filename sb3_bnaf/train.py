@@ -62,8 +62,7 @@ def split_arguments(argv: Sequence[str], prog: str) -> tuple[argparse.Namespace,
     own, rest = parser.parse_known_args(list(argv))
     if own.objective_window < 1:
         parser.error(f"argument --objective-window: must be an integer >= 1, got {own.objective_window}")
-    if own.objective_window != 1 and not {"-optimize", "--optimize-hyperparameters"} & set(rest):
-        parser.error("argument --objective-window: only applies to a study (-optimize / --optimize-hyperparameters)")
+    # Whether it is a study (-optimize, or an abbreviation the Zoo accepts) is the experiment manager's check.
     return own, rest
 
 
@@ -85,7 +84,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "python -m sb3_bnaf.trai
     import rl_zoo3.train
 
     own, zoo_argv = split_arguments(sys.argv[1:] if argv is None else argv, prog)
-    if "-h" in zoo_argv or "--help" in zoo_argv:
+    if any(arg == "-h" or (arg.startswith("--he") and "--help".startswith(arg)) for arg in zoo_argv):
         print(_OWN_HELP)
     register()  # before the Zoo's parser reads ALGOS for its --algo choices
     with patched_experiment_manager(own.objective_window), patched_argv(prog, zoo_argv):

@@ -241,11 +241,15 @@ class OptimalityGapEvalCallback(EvalCallback):
 def check_objective_window(window: int, n_evaluations: int | None = None) -> int:
     """``window`` as an int after checking it: 1 <= window (<= n_evaluations where that is known).
 
+    :param window: How many of a trial's latest evaluations its value averages.
+    :param n_evaluations: The evaluations a trial makes (``--n-evaluations``), when known; a
+        window of 1 (the Zoo's objective) is never checked against it.
+    :return: ``window`` as an int.
     :raises ValueError: naming ``objective_window`` and the allowed range.
     """
     if isinstance(window, bool) or not isinstance(window, (int, np.integer)) or window < 1:
         raise ValueError(f"objective_window must be an integer >= 1 (evaluations averaged), got {window!r}")
-    if n_evaluations is not None and window > n_evaluations:
+    if n_evaluations is not None and window > 1 and window > n_evaluations:
         raise ValueError(
             f"objective_window must be in [1, n_evaluations = {n_evaluations}] (a trial makes {n_evaluations} "
             f"evaluations), got {window}; raise --n-evaluations or lower --objective-window"
@@ -262,7 +266,11 @@ class _WindowedEvaluation(EvalCallback):
     """
 
     window: int = 1
-    evaluation_means: list[float]
+
+    def _init_callback(self) -> None:
+        super()._init_callback()
+        #: The raw mean evaluation return of every evaluation so far, in order.
+        self.evaluation_means: list[float] = []
 
     def _on_step(self) -> bool:
         evaluating = self.eval_freq > 0 and self.n_calls % self.eval_freq == 0
@@ -291,8 +299,15 @@ class WindowedTrialEvalCallback(rl_zoo3.callbacks.TrialEvalCallback, _WindowedEv
     def __init__(self, *args: Any, window: int = 1, **kwargs: Any) -> None:
         self.window = check_objective_window(window)
         super().__init__(*args, **kwargs)
-        #: The raw mean evaluation return of every evaluation so far, in order.
-        self.evaluation_means: list[float] = []
+        # Values of different windows are not comparable: one study, one window (workers included).
+        study_window = self.trial.study.user_attrs.get("objective_window")
+        if study_window is None:
+            self.trial.study.set_user_attr("objective_window", self.window)
+        elif study_window != self.window:
+            raise ValueError(
+                f"objective_window must be {study_window} for the study {self.trial.study.study_name!r} (its trials "
+                f"average {study_window} evaluations), got {self.window}; use a new --study-name for another window"
+            )
         # Kept with the trial in the storage, so that its value can be read correctly later (trial_entry).
         self.trial.set_user_attr("objective_window", self.window)
 
@@ -324,6 +339,13 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
         if kwargs.get("config") is None:
             kwargs["config"] = default_config(algo, env_id)
         super().__init__(args, algo, env_id, *positional, **kwargs)
+        if self.objective_window != 1 and not self.optimize_hyperparameters:
+            raise ValueError(
+                f"objective_window only applies to a study (-optimize), got objective_window={self.objective_window} "
+                "without it; leave it at 1 or add -optimize"
+            )
+        # Checked here, before the Zoo makes folders and environments, when --n-evaluations is given.
+        check_objective_window(self.objective_window, self.n_evaluations)
         self.optimal_value: float | None = None
 
     # ---------------------------------------------------------------------- hyperparameters
@@ -394,11 +416,13 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
             super().hyperparameters_optimization()
             return
         original = rl_zoo3.exp_manager.TrialEvalCallback
-        rl_zoo3.exp_manager.TrialEvalCallback = functools.partial(WindowedTrialEvalCallback, window=self.objective_window)
+        rl_zoo3.exp_manager.TrialEvalCallback = functools.partial(  # type: ignore[misc]
+            WindowedTrialEvalCallback, window=self.objective_window
+        )
         try:
             super().hyperparameters_optimization()
         finally:
-            rl_zoo3.exp_manager.TrialEvalCallback = original
+            rl_zoo3.exp_manager.TrialEvalCallback = original  # type: ignore[misc]
 
     # ---------------------------------------------------------------------------- callbacks
     def create_callbacks(self) -> None:
@@ -576,11 +600,11 @@ def trial_entry(study: optuna.Study, algo: str, env_id: str, episodes: int, tria
     entry["n_timesteps"] = int(episodes) * episode_length(env_id)
     completed = sum(t.state == optuna.trial.TrialState.COMPLETE for t in study.trials)
     window = int(trial.user_attrs.get("objective_window", 1))
-    value_is = "the greedy return at the trial's end"
+    value_is = "greedy return at the trial's end"
     if window > 1:
-        value_is = f"the mean greedy return of its last {window} evaluations"
+        value_is = f"mean greedy return of its last {window} evaluations"
     header = (
-        f"# {env_id}: trial {trial.number} of the Optuna study {study.study_name!r}, value {trial.value:.6g} (\n"
+        f"# {env_id}: trial {trial.number} of the Optuna study {study.study_name!r}, value {trial.value:.6g} (the\n"
         f"# {value_is}; {completed} of {len(study.trials)} trials completed).\n"
     )
     return header + yaml.safe_dump({env_id: entry}, sort_keys=False)
@@ -603,7 +627,7 @@ def register() -> None:
 def patched_experiment_manager(objective_window: int = 1) -> Iterator[None]:
     """Within the block, ``rl_zoo3.train`` builds this module's :class:`ExperimentManager`.
 
-    :param objective_window: passed on to it (see :class:`ExperimentManager`).
+    :param objective_window: Passed on to it (see :class:`ExperimentManager`).
     """
     import rl_zoo3.train
 

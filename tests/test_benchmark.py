@@ -194,7 +194,11 @@ def test_best_settings_takes_the_best_complete_experiment_per_algorithm_and_prob
     write("b.csv", [-0.09, -0.08, -0.07, -0.06, -0.05])  # median -0.07: the best
     write("c.csv", [-0.01] * 5, seeds=range(4))  # better, but seed 4 is missing: not a candidate
     write("d.csv", [-0.2] * 5, algo="ddpg")
-    experiments = {name: {"settings": name[0], "doc": "here"} for name in ("a.csv", "b.csv", "c.csv", "d.csv")}
+    write("e.csv", [-0.07] * 5)  # ties with b.csv, listed after it: b.csv stays the choice
+    with (tmp_path / "e.csv").open("a") as longer:  # ... and its runs going on past 1000 episodes change nothing
+        longer.writelines(f"bnaf,{env},{seed},1020,0.0\n" for seed in range(5))
+    names = ("a.csv", "b.csv", "c.csv", "d.csv", "e.csv")
+    experiments = {name: {"settings": name[0], "doc": "here"} for name in names}
     choices = best_settings.best_choices(experiments, tmp_path)
     assert set(choices) == {("bnaf", env), ("ddpg", env)}
     assert choices["bnaf", env]["experiment"] == "b.csv"
@@ -205,3 +209,6 @@ def test_best_settings_takes_the_best_complete_experiment_per_algorithm_and_prob
     optimum = reference_value(env)
     assert f"| {env} | bnaf | b | -0.0700 | [-0.0900, -0.0500] | {optimum + 0.07:.4f} | -9.0000 | here |" in text
     assert f"| {env} | 1000 | bnaf | {optimum + 0.07:.4f} | 0.05 | " in text  # the targets table, RESULTS.md's
+    with pytest.raises(FileNotFoundError, match=r"missing\.csv"):
+        best_settings.best_choices({"missing.csv": {"settings": "x", "doc": "y"}}, tmp_path)
+    assert best_settings.complete_runs(tmp_path / "e.csv")["bnaf", env][0][-1] == (1000, -0.07)

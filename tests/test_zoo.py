@@ -213,7 +213,7 @@ def test_a_trial_becomes_a_tuned_hyperparameter_file(tmp_path: Path) -> None:
     text = trial_entry(load_study(storage, "s"), "gb_bnaf", "sb3_bnaf/VanDerPol-v0", episodes=40)
     assert text.startswith("# sb3_bnaf/VanDerPol-v0: trial 1 of the Optuna study 's', value -0.5")
     assert "3 of 4 trials completed" in text
-    assert "the greedy return at the trial's end" in text  # no objective_window recorded: the Zoo's objective
+    assert "(the\n# greedy return at the trial's end;" in text  # no objective_window recorded: the Zoo's objective
     assert "noise_decay_episodes" not in text  # the file's 1000 episodes would contradict the trial's fraction
     with pytest.raises(ValueError, match="trial 3 of 's' is FAIL"):
         trial_entry(study, "gb_bnaf", "sb3_bnaf/VanDerPol-v0", episodes=40, trial_id=3)
@@ -444,7 +444,7 @@ def test_objective_window_checks() -> None:
     ("flags", "message"),
     [
         (["--objective-window", "0", "-optimize"], "must be an integer >= 1, got 0"),
-        (["--objective-window", "2"], "only applies to a study"),
+        (["--objective-window=-2", "-optimize"], "must be an integer >= 1, got -2"),
         (["--objective-window", "x", "-optimize"], "invalid int value"),
     ],
 )
@@ -452,10 +452,14 @@ def test_objective_window_flag_errors(capsys: pytest.CaptureFixture, flags: list
     with pytest.raises(SystemExit) as exit_info:
         cli_main(["train", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", *flags])
     assert exit_info.value.code == 2
-    assert "--objective-window" in capsys.readouterr().err
-    with pytest.raises(SystemExit):
-        cli_main(["train", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", *flags])
-    assert message in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "argument --objective-window" in err and message in err
+
+
+def test_objective_window_needs_a_study(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="objective_window only applies to a study"):
+        cli_main(["train", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", "-f", str(tmp_path), "--objective-window", "2"])
+    assert not list(tmp_path.iterdir())  # refused before the Zoo made anything
 
 
 def test_help_names_the_objective_window(capsys: pytest.CaptureFixture) -> None:
@@ -471,6 +475,14 @@ def test_objective_window_longer_than_the_evaluations(tmp_path: Path) -> None:
     args += ["--n-trials", "1", "--n-evaluations", "2", "--objective-window", "3", "--no-optim-plots", "--verbose", "0"]
     with pytest.raises(ValueError, match=r"objective_window must be in \[1, n_evaluations = 2\]"):
         cli_main(args)
+    assert not list(tmp_path.iterdir())  # refused before the Zoo made anything
+    # --optimize is the Zoo's abbreviation of --optimize-hyperparameters: a study too, so a window of 2 is fine
+    # up to the check against --n-evaluations 1.
+    args[args.index("-optimize")] = "--optimize"
+    args[args.index("--n-evaluations") + 1] = "1"
+    args[args.index("--objective-window") + 1] = "2"
+    with pytest.raises(ValueError, match=r"n_evaluations = 1\]"):
+        cli_main(args)
 
 
 def test_optimize_with_an_objective_window(tmp_path: Path) -> None:
@@ -479,15 +491,25 @@ def test_optimize_with_an_objective_window(tmp_path: Path) -> None:
     args = ["train", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", "-n", "300", "-f", str(tmp_path), "--seed", "0"]
     args += ["-optimize", "--n-trials", "1", "--n-evaluations", "3", "--eval-episodes", "1", "--no-optim-plots"]
     args += ["--objective-window", "2", "--pruner", "none", "--storage", storage, "--study-name", "w", "--verbose", "0"]
-    args += ["-params", "learning_starts:2", "--num-threads", "1"]
+    args += ["-params", "learning_starts:2", "--num-threads", "1", "--optimization-log-path", str(tmp_path / "opt")]
     assert cli_main(args) == 0
-    (trial,) = load_study("w").trials
+    study = load_study("w")
+    (trial,) = study.trials
     assert trial.state == TrialState.COMPLETE
-    assert trial.user_attrs["objective_window"] == 2
-    assert sorted(trial.intermediate_values) == [1, 2, 3]
-    assert trial.value == trial.intermediate_values[3]
-    entry = trial_entry(load_study("w"), "naf", "sb3_bnaf/Pendulum-v0", episodes=10)
-    assert "the mean greedy return of its last 2 evaluations" in entry
+    assert trial.user_attrs["objective_window"] == 2 and study.user_attrs["objective_window"] == 2
+    # The raw evaluations, as SB3's EvalCallback saved them for the trial.
+    raw = np.load(tmp_path / "opt" / "trial_0" / "evaluations.npz")["results"].mean(axis=1)
+    assert len(raw) == 3 and len(set(raw)) > 1, raw
+    assert [trial.intermediate_values[step] for step in (1, 2, 3)] == pytest.approx(
+        [raw[0], (raw[0] + raw[1]) / 2, (raw[1] + raw[2]) / 2], rel=1e-12
+    )
+    assert trial.value == pytest.approx((raw[1] + raw[2]) / 2, rel=1e-12)  # the objective: the last 2, not the last
+    entry = trial_entry(study, "naf", "sb3_bnaf/Pendulum-v0", episodes=10)
+    assert "(the\n# mean greedy return of its last 2 evaluations;" in entry
+    # Another window in the same study would mix incomparable values.
+    args[args.index("--objective-window") + 1] = "3"
+    with pytest.raises(ValueError, match="objective_window must be 2 for the study 'w'"):
+        cli_main(args)
     import rl_zoo3.callbacks
     import rl_zoo3.exp_manager
 
