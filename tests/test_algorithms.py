@@ -5,6 +5,8 @@ from __future__ import annotations
 import os
 import runpy
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import gymnasium as gym
@@ -276,3 +278,28 @@ def test_torch_compile_with_create_graph_trains_with_the_eager_loss():
     before = [p.detach().clone() for p in model.q_net.parameters()]
     model.learn(80)  # failed in the first update when the loss was compiled
     assert any(not th.equal(a, b) for a, b in zip(before, model.q_net.parameters()))
+
+
+@pytest.mark.skipif(shutil.which(os.environ.get("CXX", "g++")) is None, reason="torch.compile needs g++")
+def test_compiled_gb_bnaf_trains_a_second_architecture_in_the_same_process():
+    """An Optuna study builds many GB-BNAF models in one process; the second architecture's compiled loss failed.
+
+    Its graph got AOTAutograd's donated buffers, which forbid the retain_graph=True of grad_x V in
+    the loss ("compiled with non-empty donated buffers"). Fresh interpreter: the compile cache is per process.
+    """
+    script = """
+import warnings
+import torch as th
+from sb3_bnaf import GBBNAF
+warnings.filterwarnings("ignore")
+for batch, net_arch in ((32, [64, 32, 16]), (64, [128, 64])):
+    model = GBBNAF("MlpPolicy", "sb3_bnaf/DubinsCar-v0", learning_starts=batch, batch_size=batch, torch_compile=True,
+                   policy_kwargs=dict(net_arch=net_arch), seed=0, device="cpu")
+    before = [p.detach().clone() for p in model.q_net.parameters()]
+    model.learn(batch + 5)
+    assert any(not th.equal(a, b) for a, b in zip(before, model.q_net.parameters()))
+    print("trained", net_arch)
+"""
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert result.stdout.split("\n")[:2] == ["trained [64, 32, 16]", "trained [128, 64]"]

@@ -54,8 +54,25 @@ def bellman_loss(
 
 @functools.cache
 def compiled_bellman_loss() -> Callable[..., tuple[th.Tensor, QuadraticParts]]:
-    """``torch.compile(bellman_loss)``, made once per process on first use."""
-    return th.compile(bellman_loss)
+    """``torch.compile(bellman_loss)``, made once per process on first use, without donated buffers.
+
+    GB-BNAF's centre calls ``torch.autograd.grad(..., retain_graph=True)`` inside the loss: it runs
+    the backward of the compiled graph before it (dynamo breaks the graph there) and keeps that
+    graph for ``loss.backward()``. AOTAutograd's donated buffers (saved tensors freed by the first
+    backward) forbid exactly that. Whether a graph gets them depends on the graph, so the second
+    GB-BNAF architecture compiled in one process (an Optuna study) failed in its first update with
+    "This backward function was compiled with non-empty donated buffers". They are switched off
+    while this function compiles; they only save memory.
+    """
+    compiled = th.compile(bellman_loss)
+
+    @functools.wraps(bellman_loss)
+    def without_donated_buffers(*args: Any, **kwargs: Any) -> tuple[th.Tensor, QuadraticParts]:
+        # Compilation (and any recompilation) happens inside the call, so the setting applies to it.
+        with th._functorch.config.patch(donated_buffer=False):
+            return compiled(*args, **kwargs)
+
+    return without_donated_buffers
 
 
 class BellmanLoss(nn.Module):
