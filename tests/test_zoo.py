@@ -234,7 +234,8 @@ TUNED_FILES = sorted((hyperparams_folder() / "tuned").glob("*.yml"))
 
 
 def test_the_tuned_settings_are_there() -> None:
-    assert [path.name for path in TUNED_FILES] == ["bnaf.yml", "rb_bnaf.yml"]  # keeps the test below from running on nothing
+    # Keeps the test below from running on nothing.
+    assert [path.name for path in TUNED_FILES] == ["bnaf.yml", "gb_bnaf.yml", "rb_bnaf.yml"]
 
 
 @pytest.mark.parametrize("conf", TUNED_FILES, ids=lambda p: p.name)

@@ -27,3 +27,6 @@ bnaf_trial68.csv:
 bnaf_trial21.csv:
   settings: "study bnaf_pendulum, trial 21"
   doc: docs/benchmark/TUNING.md §4E
+gb_bnaf_dubins_trial22.csv:
+  settings: "study gb_bnaf_dubins, trial 22"
+  doc: docs/benchmark/TUNING.md §4F
