@@ -334,18 +334,18 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
     """
 
     def __init__(self, args: Any, algo: str, env_id: str, *positional: Any, objective_window: int = 1, **kwargs: Any) -> None:
-        self.objective_window = check_objective_window(objective_window)
         # The Zoo passes ``config`` by keyword; fill it in before the Zoo resolves its default.
         if kwargs.get("config") is None:
             kwargs["config"] = default_config(algo, env_id)
         super().__init__(args, algo, env_id, *positional, **kwargs)
+        # Checked here, before the Zoo makes folders and environments (against --n-evaluations when it is given;
+        # hyperparameters_optimization checks again once the Zoo has derived it from the budget).
+        self.objective_window = check_objective_window(objective_window, self.n_evaluations)
         if self.objective_window != 1 and not self.optimize_hyperparameters:
             raise ValueError(
                 f"objective_window only applies to a study (-optimize), got objective_window={self.objective_window} "
                 "without it; leave it at 1 or add -optimize"
             )
-        # Checked here, before the Zoo makes folders and environments, when --n-evaluations is given.
-        check_objective_window(self.objective_window, self.n_evaluations)
         self.optimal_value: float | None = None
 
     # ---------------------------------------------------------------------- hyperparameters
@@ -633,7 +633,7 @@ def patched_experiment_manager(objective_window: int = 1) -> Iterator[None]:
 
     register()
     original = rl_zoo3.train.ExperimentManager
-    manager = functools.partial(ExperimentManager, objective_window=check_objective_window(objective_window))
+    manager = functools.partial(ExperimentManager, objective_window=objective_window)
     rl_zoo3.train.ExperimentManager = manager  # type: ignore[misc]
     try:
         yield

@@ -12,6 +12,7 @@ from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 import torch as th
+import torch._functorch.config as functorch_config
 from gymnasium import spaces
 from stable_baselines3.common.buffers import ReplayBuffer
 from stable_baselines3.common.noise import ActionNoise
@@ -69,8 +70,13 @@ def compiled_bellman_loss() -> Callable[..., tuple[th.Tensor, QuadraticParts]]:
     @functools.wraps(bellman_loss)
     def without_donated_buffers(*args: Any, **kwargs: Any) -> tuple[th.Tensor, QuadraticParts]:
         # Compilation (and any recompilation) happens inside the call, so the setting applies to it.
-        with th._functorch.config.patch(donated_buffer=False):
+        # A plain set and restore: config.patch() costs about 5x as much, on every training step.
+        saved = functorch_config.donated_buffer
+        functorch_config.donated_buffer = False
+        try:
             return compiled(*args, **kwargs)
+        finally:
+            functorch_config.donated_buffer = saved
 
     return without_donated_buffers
 
