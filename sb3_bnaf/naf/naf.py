@@ -70,7 +70,7 @@ def compiled_bellman_loss() -> Callable[..., tuple[th.Tensor, QuadraticParts]]:
     @functools.wraps(bellman_loss)
     def without_donated_buffers(*args: Any, **kwargs: Any) -> tuple[th.Tensor, QuadraticParts]:
         # Compilation (and any recompilation) happens inside the call, so the setting applies to it.
-        # A plain set and restore: config.patch() costs about 5x as much, on every training step.
+        # A plain set and restore, not config.patch(), which builds a context object on every training step.
         saved = functorch_config.donated_buffer
         functorch_config.donated_buffer = False
         try:
