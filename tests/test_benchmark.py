@@ -7,9 +7,11 @@ import importlib.util
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
+from sb3_bnaf import ControlAffineProblem, register_problem
 from sb3_bnaf.benchmark import (
     RunSpec,
     final_returns,
@@ -22,7 +24,7 @@ from sb3_bnaf.benchmark import (
     target_lines,
     update_readme,
 )
-from sb3_bnaf.optimal import reference_value
+from sb3_bnaf.optimal import reference_value, solve
 
 
 def _load_script(name: str):
@@ -212,3 +214,49 @@ def test_best_settings_takes_the_best_complete_experiment_per_algorithm_and_prob
     with pytest.raises(FileNotFoundError, match=r"missing\.csv"):
         best_settings.best_choices({"missing.csv": {"settings": "x", "doc": "y"}}, tmp_path)
     assert best_settings.complete_runs(tmp_path / "e.csv")["bnaf", env][0][-1] == (1000, -0.07)
+
+
+def _linear_quadratic_problem(control_matrix=None) -> ControlAffineProblem:
+    """x' = u, r = 1, sigma = -x^2, z = 1 on [0, 1]: the discrete problem has a closed-form Q*."""
+    return ControlAffineProblem(
+        name="Linear-quadratic",
+        horizon=1.0,
+        low=[-1.0],
+        high=[1.0],
+        initial_state=[1.0],
+        drift=lambda t, x, ops: ops.stack([0.0 * x[0]]),
+        control_matrix=control_matrix or (lambda t, x, ops: ops.matrix([[1.0]])),
+        control_cost=1.0,
+        terminal_reward=lambda x, ops: -(x[0] ** 2),
+    )
+
+
+def test_action_gap_matches_the_closed_form_q_function_of_a_linear_quadratic_problem():
+    # With N steps of dt left, x_k = x + dt * sum(u) exactly and V_N(x) = -x^2 / (1 + N dt), so
+    # Q_N(x, u) = -dt u^2 + V_{N-1}(x + dt u); the optimal action -x / (1 + N dt) is inside U.
+    action_gap = _load_script("action_gap")
+    register_problem("sb3_bnaf_tests/LinearQuadratic-v0", _linear_quadratic_problem())
+    solution = solve("sb3_bnaf_tests/LinearQuadratic-v0")
+    dt, k = solution.dt, solution.num_steps
+    assert (dt, k) == (pytest.approx(0.1), 10)
+    action_gap.check_autonomous(solution)
+    for step in (0, 4, k - 1):
+        x, left = solution.states[step, 0], k - step
+        assert action_gap.optimal_return(solution, step, None, 300) == pytest.approx(-(x**2) / (1 + left * dt), abs=1e-9)
+        u_star = -x / (1 + left * dt)
+        assert solution.controls[step, 0] == pytest.approx(u_star, abs=1e-6)
+        for u in (-1.0, 1.0):
+            q = -dt * u**2 - (x + dt * u) ** 2 / (1 + (left - 1) * dt)
+            assert action_gap.optimal_return(solution, step, np.array([u]), 300) == pytest.approx(q, abs=1e-9)
+            # Theorem 1's dt (u - u*)^2 r is the exact gap without its O(dt^2) term.
+            assert action_gap.predicted_gap(solution, step, np.array([u])) == pytest.approx(dt * (u - u_star) ** 2, rel=1e-6)
+            exact_gap = (u - u_star) ** 2 * (dt + dt**2 / (1 + (left - 1) * dt))
+            assert -(x**2) / (1 + left * dt) - q == pytest.approx(exact_gap, abs=1e-12)
+
+
+def test_action_gap_refuses_a_time_dependent_problem():
+    action_gap = _load_script("action_gap")
+    problem = _linear_quadratic_problem(control_matrix=lambda t, x, ops: ops.matrix([[1.0 + t + 0.0 * x[0]]]))
+    register_problem("sb3_bnaf_tests/TimeDependent-v0", problem)
+    with pytest.raises(ValueError, match="autonomous"):
+        action_gap.check_autonomous(solve("sb3_bnaf_tests/TimeDependent-v0"))
