@@ -2,25 +2,28 @@
 
     python benchmarks/action_gap.py [--envs sb3_bnaf/TargetProblem-v0] [--out benchmarks/results/action_gap.md]
 
-For each problem, at a few steps i of the optimal trajectory (``sb3_bnaf.optimal.solve`` at its
-defaults), the script measures the action gap
+For each problem, at five steps i of the optimal trajectory (``sb3_bnaf.optimal.solve``), the
+script measures the action gap
 
     gap(u) = V*(t_i, x_i) - Q*(t_i, x_i, u),
 
 the return lost by taking the action u at step i instead of the optimal one when every later
-action is optimal again. Q*(t_i, x_i, u) is the running reward of u plus the optimal return from
-the state u leads to, found by L-BFGS-B from the optimal tail (warm start); V* is the same
-refinement with the first action free, so both sides carry the same solver error. A local
-refinement can only under-estimate Q*, so a measured gap is an upper bound of the true one
-wherever the refinement of V* found the global optimum of the tail.
+action is optimal again. Q*(t_i, x_i, u) is the running reward of u plus the best return found
+from the state u leads to: L-BFGS-B on the later actions, started from the optimal tail and, on a
+second try, along a path from u* to u (see :func:`action_return`). V*(t_i, x_i) is the best of the
+same refinement with the first action free and of the Q*(u) found, since V* >= Q*(u) for every u.
+Every value found is the return of some control sequence, a lower bound of the true one; where
+the solver misses the optimal tail after u, the gap is over-estimated. ``--thorough`` solves for
+the optimal trajectory with the solver's thorough setting, whose tails are closer to optimal.
 
-The actions u are the corners of the box U (where a gap is largest for these problems); beside
-each measured gap is Theorem 1's prediction dt_k (u - u*)^T r (u - u*), exact to O(dt_k) when
-the optimal action u* is inside U (then mu~ = u*). The last columns put the largest gap beside
-what the whole control sequence is worth, J* - J(u = centre of U at every step): the fraction of
-the return that the greedy action of one step decides (the median step, and the largest). A critic has to resolve Q to that
-precision, from Bellman targets whose errors are of the order of V's, before its greedy action is
-right.
+The actions u are the corners of the box U (where a gap is largest for these problems). Beside
+each measured gap is Theorem 1's prediction dt_k (u - u*)^T r (u - u*): its advantage with
+mu~ = u*, which holds where u* is inside U, up to terms of higher order in dt_k (on a linear-
+quadratic problem the exact gap adds (u - u*)^2 dt_k^2 / (1 + (N - 1) dt_k), N steps left; see
+the tests). The last column puts the largest gap of a step beside what the whole control
+sequence is worth, J* - J(u = centre of U at every step): the fraction of the return that the
+greedy action of one step decides (the median step, and the largest). A critic has to resolve Q
+to that precision, from Bellman targets built on its own V, before its greedy action is right.
 """
 
 from __future__ import annotations
@@ -54,24 +57,51 @@ def check_autonomous(solution: OptimalSolution) -> None:
         )
 
 
-def optimal_return(solution: OptimalSolution, step: int, first_action: np.ndarray | None, max_iter: int) -> float:
-    """The best return from step ``step`` of the optimal trajectory, with its first action fixed or free.
+def free_return(solution: OptimalSolution, step: int, max_iter: int) -> float:
+    """The best return found from step ``step`` of the optimal trajectory (all actions free).
 
-    The tail is refined by at most ``max_iter`` L-BFGS-B iterations from the optimal tail.
+    The tail of the optimal controls, refined by at most ``max_iter`` L-BFGS-B iterations.
     """
     state, remaining = solution.states[step], solution.num_steps - step
+    tail = tail_problem(solution, state, remaining)
     warm = solution.controls[step:]
-    if first_action is None:
-        value, _ = _refine(tail_problem(solution, state, remaining), warm, max_iter)
-        return max(value, tail_problem(solution, state, remaining).simulate(warm)[0])
+    value, _ = _refine(tail, warm, max_iter)
+    return max(value, tail.simulate(warm)[0])
+
+
+def _fixed_first_action(
+    solution: OptimalSolution, step: int, action: np.ndarray, warm: np.ndarray, max_iter: int
+) -> tuple[float, np.ndarray]:
+    """The return with ``action`` at step ``step`` and the later actions refined from ``warm``, and those actions."""
+    state, remaining = solution.states[step], solution.num_steps - step
     one_step = tail_problem(solution, state, 1)
     if remaining == 1:  # the last step: its reward includes the terminal reward sigma
-        return one_step.simulate(first_action[None])[0]
-    _, states = one_step.simulate(first_action[None])
-    running_reward = -solution.problem.running_cost_scalar(step * solution.dt, tuple(state), tuple(first_action)) * solution.dt
+        return one_step.simulate(action[None])[0], warm
+    _, states = one_step.simulate(action[None])
+    running_reward = -solution.problem.running_cost_scalar(step * solution.dt, tuple(state), tuple(action)) * solution.dt
     tail = tail_problem(solution, states[1], remaining - 1)
-    value, _ = _refine(tail, warm[1:], max_iter)
-    return running_reward + max(value, tail.simulate(warm[1:])[0])
+    value, controls = _refine(tail, warm, max_iter)
+    warm_value = tail.simulate(warm)[0]
+    return (running_reward + value, controls) if value >= warm_value else (running_reward + warm_value, warm)
+
+
+def action_return(solution: OptimalSolution, step: int, action: np.ndarray, max_iter: int) -> float:
+    """The best return found from step ``step`` of the optimal trajectory with its first action fixed.
+
+    The later actions are refined twice, keeping the better: from the optimal tail directly, and
+    along a path from u* to ``action`` (halfway first, then the whole way, each refinement
+    starting from the one before). On an unstable system (Van der Pol) the optimal open-loop tail
+    can be a poor start after a large change of the first action; the path keeps each start near
+    its optimum. Every value is a return some control sequence gets, so a lower bound of Q*.
+    """
+    warm = solution.controls[step + 1 :]
+    direct, _ = _fixed_first_action(solution, step, action, warm, max_iter)
+    if solution.num_steps - step == 1:
+        return direct
+    u_star = solution.controls[step]
+    _, halfway = _fixed_first_action(solution, step, (u_star + action) / 2, warm, max_iter)
+    along_path, _ = _fixed_first_action(solution, step, action, halfway, max_iter)
+    return max(direct, along_path)
 
 
 def predicted_gap(solution: OptimalSolution, step: int, action: np.ndarray) -> float:
@@ -81,9 +111,9 @@ def predicted_gap(solution: OptimalSolution, step: int, action: np.ndarray) -> f
     return float(solution.dt * difference @ r @ difference)
 
 
-def analyse(env_id: str, max_iter: int) -> list[str]:
+def analyse(env_id: str, max_iter: int, thorough: bool) -> list[str]:
     """The markdown rows of one problem."""
-    solution = solve(env_id)
+    solution = solve(env_id, thorough=thorough)
     check_autonomous(solution)
     low, high = np.asarray(solution.problem.low, dtype=np.float64), np.asarray(solution.problem.high, dtype=np.float64)
     corners = [np.array(corner) for corner in itertools.product(*zip(low, high))]
@@ -94,10 +124,12 @@ def analyse(env_id: str, max_iter: int) -> list[str]:
     rows = []
     largest_per_step = []
     for step in tqdm(steps, desc=env_id, file=sys.stderr):
-        value = optimal_return(solution, step, None, max_iter)
+        returns = [action_return(solution, step, corner, max_iter) for corner in corners]
+        value = max(free_return(solution, step, max_iter), *returns)  # V* >= Q*(u) for every u
         u_star = solution.controls[step]
-        inside = bool(np.all((u_star > low + 1e-6) & (u_star < high - 1e-6)))
-        gaps = [max(0.0, value - optimal_return(solution, step, corner, max_iter)) for corner in corners]
+        margin = 1e-3 * (high - low) / 2
+        inside = bool(np.all((u_star > low + margin) & (u_star < high - margin)))
+        gaps = [value - corner_return for corner_return in returns]
         predictions = [predicted_gap(solution, step, corner) for corner in corners]
         largest_per_step.append(max(gaps))
         cells = "; ".join(
@@ -120,11 +152,14 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--envs", default=",".join(ENV_IDS), help="comma-separated env ids")
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results/action_gap.md"))
     parser.add_argument("--max-iter", type=int, default=300, help="L-BFGS-B iterations per tail (default 300)")
+    parser.add_argument(
+        "--thorough", action="store_true", help="solve for the optimal trajectory with solve(thorough=True) (minutes)"
+    )
     args = parser.parse_args(argv)
     lines = [
         "# The action gap of Q* along the optimal trajectory",
         "",
-        f"Made by `python benchmarks/action_gap.py --max-iter {args.max_iter}` "
+        f"Made by `python benchmarks/action_gap.py --max-iter {args.max_iter}{' --thorough' if args.thorough else ''}` "
         f"(Python {platform.python_version()}, {platform.machine()}).",
         "Per step: the optimal action u*, whether it is inside U, and per corner u of U the measured gap",
         "V* - Q*(u) with Theorem 1's prediction dt_k (u - u*)^T r (u - u*) in brackets. Last row: the largest",
@@ -135,7 +170,7 @@ def main(argv: list[str] | None = None) -> None:
         "|---|---|---|---|---|---|",
     ]
     for env_id in args.envs.split(","):
-        lines.extend(analyse(env_id, args.max_iter))
+        lines.extend(analyse(env_id, args.max_iter, args.thorough))
         args.out.write_text("\n".join(lines) + "\n", encoding="utf-8")  # incremental: one problem at a time
     print("\n".join(lines))
 

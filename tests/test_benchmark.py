@@ -242,12 +242,12 @@ def test_action_gap_matches_the_closed_form_q_function_of_a_linear_quadratic_pro
     action_gap.check_autonomous(solution)
     for step in (0, 4, k - 1):
         x, left = solution.states[step, 0], k - step
-        assert action_gap.optimal_return(solution, step, None, 300) == pytest.approx(-(x**2) / (1 + left * dt), abs=1e-9)
+        assert action_gap.free_return(solution, step, 300) == pytest.approx(-(x**2) / (1 + left * dt), abs=1e-9)
         u_star = -x / (1 + left * dt)
         assert solution.controls[step, 0] == pytest.approx(u_star, abs=1e-6)
         for u in (-1.0, 1.0):
             q = -dt * u**2 - (x + dt * u) ** 2 / (1 + (left - 1) * dt)
-            assert action_gap.optimal_return(solution, step, np.array([u]), 300) == pytest.approx(q, abs=1e-9)
+            assert action_gap.action_return(solution, step, np.array([u]), 300) == pytest.approx(q, abs=1e-9)
             # Theorem 1's dt (u - u*)^2 r is the exact gap without its O(dt^2) term.
             assert action_gap.predicted_gap(solution, step, np.array([u])) == pytest.approx(dt * (u - u_star) ** 2, rel=1e-6)
             exact_gap = (u - u_star) ** 2 * (dt + dt**2 / (1 + (left - 1) * dt))
