@@ -14,7 +14,10 @@ second try, along a path from u* to u (see :func:`action_return`). V*(t_i, x_i) 
 same refinement with the first action free and of the Q*(u) found, since V* >= Q*(u) for every u.
 Every value found is the return of some control sequence, a lower bound of the true one; where
 the solver misses the optimal tail after u, the gap is over-estimated. ``--thorough`` solves for
-the optimal trajectory with the solver's thorough setting, whose tails are closer to optimal.
+the optimal trajectory with the solver's thorough setting, whose tails are closer to optimal;
+``--global-tails`` (n <= 2) also solves every tail by the solver's dynamic programming, a global
+method, which an unstable system (Van der Pol, whose origin repels) needs after a large change of
+the first action.
 
 The actions u are the corners of the box U (where a gap is largest for these problems). Beside
 each measured gap is Theorem 1's prediction dt_k (u - u*)^T r (u - u*): its advantage with
@@ -29,6 +32,7 @@ to that precision, from Bellman targets built on its own V, before its greedy ac
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import itertools
 import platform
 import sys
@@ -38,8 +42,12 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from sb3_bnaf.optimal import OptimalSolution, _Discretised, _is_autonomous, _refine, solve
+from sb3_bnaf.problems.env import ControlProblemEnv
 
 ENV_IDS = ("sb3_bnaf/VanDerPol-v0", "sb3_bnaf/Pendulum-v0", "sb3_bnaf/DubinsCar-v0", "sb3_bnaf/TargetProblem-v0")
+
+
+GLOBAL_DP_POINTS = 161  # grid points per state dimension of a tail's DP (its rollout is refined by L-BFGS-B)
 
 
 def tail_problem(solution: OptimalSolution, state: np.ndarray, num_steps: int) -> _Discretised:
@@ -57,16 +65,31 @@ def check_autonomous(solution: OptimalSolution) -> None:
         )
 
 
-def free_return(solution: OptimalSolution, step: int, max_iter: int) -> float:
+def global_return(solution: OptimalSolution, state: np.ndarray, num_steps: int) -> float:
+    """J* of the last ``num_steps`` steps from ``state``, by the solver's dynamic programming (n <= 2)."""
+    if solution.problem.n > 2:
+        raise ValueError(
+            f"--global-tails needs n <= 2 (dynamic programming); {solution.problem_name!r} has n = {solution.problem.n}"
+        )
+    problem = dataclasses.replace(solution.problem, horizon=num_steps * solution.dt)
+    env = ControlProblemEnv(problem, solution.dt, solution.integrator, solution.substeps, initial_state=state)
+    if env.num_steps != num_steps:
+        raise RuntimeError(f"the tail environment has {env.num_steps} steps, expected {num_steps}")
+    return solve(env, method="dp", dp_points=GLOBAL_DP_POINTS).value
+
+
+def free_return(solution: OptimalSolution, step: int, max_iter: int, global_tails: bool = False) -> float:
     """The best return found from step ``step`` of the optimal trajectory (all actions free).
 
-    The tail of the optimal controls, refined by at most ``max_iter`` L-BFGS-B iterations.
+    The tail of the optimal controls, refined by at most ``max_iter`` L-BFGS-B iterations; with
+    ``global_tails`` also the tail's own dynamic-programming solve.
     """
     state, remaining = solution.states[step], solution.num_steps - step
     tail = tail_problem(solution, state, remaining)
     warm = solution.controls[step:]
     value, _ = _refine(tail, warm, max_iter)
-    return max(value, tail.simulate(warm)[0])
+    value = max(value, tail.simulate(warm)[0])
+    return max(value, global_return(solution, state, remaining)) if global_tails else value
 
 
 def _fixed_first_action(
@@ -85,19 +108,28 @@ def _fixed_first_action(
     return (running_reward + value, controls) if value >= warm_value else (running_reward + warm_value, warm)
 
 
-def action_return(solution: OptimalSolution, step: int, action: np.ndarray, max_iter: int) -> float:
+def action_return(
+    solution: OptimalSolution, step: int, action: np.ndarray, max_iter: int, global_tails: bool = False
+) -> float:
     """The best return found from step ``step`` of the optimal trajectory with its first action fixed.
 
     The later actions are refined twice, keeping the better: from the optimal tail directly, and
     along a path from u* to ``action`` (halfway first, then the whole way, each refinement
-    starting from the one before). On an unstable system (Van der Pol) the optimal open-loop tail
-    can be a poor start after a large change of the first action; the path keeps each start near
-    its optimum. Every value is a return some control sequence gets, so a lower bound of Q*.
+    starting from the one before). After a large change of the first action the optimal open-loop
+    tail can be a poor start, above all on an unstable system; on Van der Pol (whose origin repels)
+    neither try recovers after u = -1 at step 0 (a gap of 1.56, where the tail's dynamic
+    programming gives 0.008). With ``global_tails`` that solve replaces the path.
+    Every value is a return some control sequence gets, so a lower bound of Q*.
     """
     warm = solution.controls[step + 1 :]
     direct, _ = _fixed_first_action(solution, step, action, warm, max_iter)
     if solution.num_steps - step == 1:
         return direct
+    if global_tails:
+        state = solution.states[step]
+        _, states = tail_problem(solution, state, 1).simulate(action[None])
+        running_reward = -solution.problem.running_cost_scalar(step * solution.dt, tuple(state), tuple(action)) * solution.dt
+        return max(direct, running_reward + global_return(solution, states[1], solution.num_steps - step - 1))
     u_star = solution.controls[step]
     _, halfway = _fixed_first_action(solution, step, (u_star + action) / 2, warm, max_iter)
     along_path, _ = _fixed_first_action(solution, step, action, halfway, max_iter)
@@ -111,7 +143,7 @@ def predicted_gap(solution: OptimalSolution, step: int, action: np.ndarray) -> f
     return float(solution.dt * difference @ r @ difference)
 
 
-def analyse(env_id: str, max_iter: int, thorough: bool) -> list[str]:
+def analyse(env_id: str, max_iter: int, thorough: bool, global_tails: bool) -> list[str]:
     """The markdown rows of one problem."""
     solution = solve(env_id, thorough=thorough)
     check_autonomous(solution)
@@ -124,8 +156,8 @@ def analyse(env_id: str, max_iter: int, thorough: bool) -> list[str]:
     rows = []
     largest_per_step = []
     for step in tqdm(steps, desc=env_id, file=sys.stderr):
-        returns = [action_return(solution, step, corner, max_iter) for corner in corners]
-        value = max(free_return(solution, step, max_iter), *returns)  # V* >= Q*(u) for every u
+        returns = [action_return(solution, step, corner, max_iter, global_tails) for corner in corners]
+        value = max(free_return(solution, step, max_iter, global_tails), *returns)  # V* >= Q*(u) for every u
         u_star = solution.controls[step]
         margin = 1e-3 * (high - low) / 2
         inside = bool(np.all((u_star > low + margin) & (u_star < high - margin)))
@@ -155,11 +187,17 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument(
         "--thorough", action="store_true", help="solve for the optimal trajectory with solve(thorough=True) (minutes)"
     )
+    parser.add_argument(
+        "--global-tails",
+        action="store_true",
+        help="also solve every tail by dynamic programming (problems with n <= 2 only; minutes per step)",
+    )
     args = parser.parse_args(argv)
     lines = [
         "# The action gap of Q* along the optimal trajectory",
         "",
-        f"Made by `python benchmarks/action_gap.py --max-iter {args.max_iter}{' --thorough' if args.thorough else ''}` "
+        f"Made by `python benchmarks/action_gap.py --envs {args.envs} --max-iter {args.max_iter}"
+        f"{' --thorough' if args.thorough else ''}{' --global-tails' if args.global_tails else ''}` "
         f"(Python {platform.python_version()}, {platform.machine()}).",
         "Per step: the optimal action u*, whether it is inside U, and per corner u of U the measured gap",
         "V* - Q*(u) with Theorem 1's prediction dt_k (u - u*)^T r (u - u*) in brackets. Last row: the largest",
@@ -170,7 +208,7 @@ def main(argv: list[str] | None = None) -> None:
         "|---|---|---|---|---|---|",
     ]
     for env_id in args.envs.split(","):
-        lines.extend(analyse(env_id, args.max_iter, args.thorough))
+        lines.extend(analyse(env_id, args.max_iter, args.thorough, args.global_tails))
         args.out.write_text("\n".join(lines) + "\n", encoding="utf-8")  # incremental: one problem at a time
     print("\n".join(lines))
 

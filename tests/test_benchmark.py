@@ -252,6 +252,9 @@ def test_action_gap_matches_the_closed_form_q_function_of_a_linear_quadratic_pro
             assert action_gap.predicted_gap(solution, step, np.array([u])) == pytest.approx(dt * (u - u_star) ** 2, rel=1e-6)
             exact_gap = (u - u_star) ** 2 * (dt + dt**2 / (1 + (left - 1) * dt))
             assert -(x**2) / (1 + left * dt) - q == pytest.approx(exact_gap, abs=1e-12)
+    # The tails' own dynamic-programming solve (--global-tails) gives the same V*.
+    x, left = solution.states[4, 0], k - 4
+    assert action_gap.global_return(solution, solution.states[4], left) == pytest.approx(-(x**2) / (1 + left * dt), abs=1e-9)
 
 
 def test_action_gap_refuses_a_time_dependent_problem():
@@ -260,3 +263,6 @@ def test_action_gap_refuses_a_time_dependent_problem():
     register_problem("sb3_bnaf_tests/TimeDependent-v0", problem)
     with pytest.raises(ValueError, match="autonomous"):
         action_gap.check_autonomous(solve("sb3_bnaf_tests/TimeDependent-v0"))
+    target = solve("sb3_bnaf/TargetProblem-v0", num_starts=64, num_refine=2, max_iter=5)
+    with pytest.raises(ValueError, match=r"--global-tails needs n <= 2.*n = 6"):
+        action_gap.global_return(target, target.states[0], 10)
