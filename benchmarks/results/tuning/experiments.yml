@@ -30,3 +30,9 @@ bnaf_trial21.csv:
 gb_bnaf_dubins_trial22.csv:
   settings: "study gb_bnaf_dubins, trial 22"
   doc: docs/benchmark/TUNING.md §4F
+gb_create_graph_lr_linear.csv:
+  settings: "create_graph=True and learning_rate: lin_1e-3 (seeds 0-1 only)"
+  doc: docs/benchmark/TUNING.md §3D
+batch_512.csv:
+  settings: "batch_size: 512 (seeds 0-1 only)"
+  doc: docs/benchmark/TUNING.md §3D
