@@ -92,17 +92,23 @@ def free_return(solution: OptimalSolution, step: int, max_iter: int, global_tail
     return max(value, global_return(solution, state, remaining)) if global_tails else value
 
 
+def _after_action(solution: OptimalSolution, step: int, action: np.ndarray) -> tuple[float, np.ndarray]:
+    """The running reward of ``action`` at step ``step`` of the optimal trajectory, and the state it leads to."""
+    state = solution.states[step]
+    _, states = tail_problem(solution, state, 1).simulate(action[None])
+    running_reward = -solution.problem.running_cost_scalar(step * solution.dt, tuple(state), tuple(action)) * solution.dt
+    return running_reward, states[1]
+
+
 def _fixed_first_action(
     solution: OptimalSolution, step: int, action: np.ndarray, warm: np.ndarray, max_iter: int
 ) -> tuple[float, np.ndarray]:
     """The return with ``action`` at step ``step`` and the later actions refined from ``warm``, and those actions."""
-    state, remaining = solution.states[step], solution.num_steps - step
-    one_step = tail_problem(solution, state, 1)
+    remaining = solution.num_steps - step
     if remaining == 1:  # the last step: its reward includes the terminal reward sigma
-        return one_step.simulate(action[None])[0], warm
-    _, states = one_step.simulate(action[None])
-    running_reward = -solution.problem.running_cost_scalar(step * solution.dt, tuple(state), tuple(action)) * solution.dt
-    tail = tail_problem(solution, states[1], remaining - 1)
+        return tail_problem(solution, solution.states[step], 1).simulate(action[None])[0], warm
+    running_reward, next_state = _after_action(solution, step, action)
+    tail = tail_problem(solution, next_state, remaining - 1)
     value, controls = _refine(tail, warm, max_iter)
     warm_value = tail.simulate(warm)[0]
     return (running_reward + value, controls) if value >= warm_value else (running_reward + warm_value, warm)
@@ -126,10 +132,8 @@ def action_return(
     if solution.num_steps - step == 1:
         return direct
     if global_tails:
-        state = solution.states[step]
-        _, states = tail_problem(solution, state, 1).simulate(action[None])
-        running_reward = -solution.problem.running_cost_scalar(step * solution.dt, tuple(state), tuple(action)) * solution.dt
-        return max(direct, running_reward + global_return(solution, states[1], solution.num_steps - step - 1))
+        running_reward, next_state = _after_action(solution, step, action)
+        return max(direct, running_reward + global_return(solution, next_state, solution.num_steps - step - 1))
     u_star = solution.controls[step]
     _, halfway = _fixed_first_action(solution, step, (u_star + action) / 2, warm, max_iter)
     along_path, _ = _fixed_first_action(solution, step, action, halfway, max_iter)
