@@ -2,7 +2,9 @@
 
 Importing the package registers the paper's four problems as gymnasium environments
 (``sb3_bnaf/VanDerPol-v0``, ``sb3_bnaf/Pendulum-v0``, ``sb3_bnaf/DubinsCar-v0``,
-``sb3_bnaf/TargetProblem-v0``).
+``sb3_bnaf/TargetProblem-v0``). Worker processes that have not imported the package (SB3's
+``SubprocVecEnv`` starts them from a forkserver or by spawning) find the environments under the
+ids ``"sb3_bnaf:sb3_bnaf/VanDerPol-v0"`` and so on: gymnasium imports the module before the id.
 """
 
 from sb3_bnaf.bnaf import BNAF
@@ -15,19 +17,6 @@ from sb3_bnaf.rb_bnaf import RBBNAF
 for _env_id, _problem in PAPER_PROBLEMS.items():
     register_problem(_env_id, _problem)
 
-
-def _preload_in_forkserver() -> None:
-    # SubprocVecEnv starts its workers from a forkserver, whose fresh interpreter has not imported
-    # this package and so has not registered the environments. Preloading it there fixes that.
-    # (With the "spawn" start method, use the id "sb3_bnaf:sb3_bnaf/VanDerPol-v0", which imports it.)
-    import multiprocessing.forkserver
-
-    preload = list(getattr(multiprocessing.forkserver._forkserver, "_preload_modules", []))
-    if __name__ not in preload:
-        multiprocessing.forkserver.set_forkserver_preload([*preload, __name__])
-
-
-_preload_in_forkserver()
 
 __version__ = "0.1.0"
 

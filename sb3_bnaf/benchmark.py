@@ -9,11 +9,12 @@ project's ``hyperparams/<algo>.yml`` (the same code path as ``python -m sb3_bnaf
 trained by SB3's ``learn``. Every ``--eval-every`` episodes (and before training) the greedy policy
 plays one deterministic episode; the problems are deterministic, so one episode is its exact
 return. Each evaluation is appended to ``benchmarks/results/paper.csv``
-(``algo,env,seed,episode,greedy_return``) right after the run's checkpoint (model, replay buffer and
-noise state) is written, so an interrupted benchmark loses at most the episodes since the last
-checkpoint of each run in progress; a rerun skips finished runs and resumes the others. A run
-whose final row is in the CSV counts as finished even where its checkpoints are not (another
-machine); an unfinished one without its checkpoint restarts and its rows are replaced.
+(``algo,env,seed,episode,greedy_return``) right after the run's checkpoint (model, replay buffer,
+noise and random state, taken between two steps) is written, so an interrupted benchmark loses
+at most the episodes since the last checkpoint of each run in progress; a rerun skips finished
+runs and resumes the others, each as if it had not been interrupted. A run whose final row is in
+the CSV counts as finished even where its checkpoints are not (another machine); an unfinished
+one without its checkpoint restarts and its rows are replaced.
 
 Variants for tuning go through the same path: ``--hyperparams learning_rate:"'lin_1e-3'"`` overrides
 the files as the Zoo's flag does, ``--conf-file hyperparams/tuned/rb_bnaf.yml`` reads another file
@@ -31,6 +32,8 @@ import itertools
 import json
 import multiprocessing
 import os
+import pickle
+import random
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
@@ -216,17 +219,46 @@ def _train(spec: RunSpec, csv_path: Path, run_dir: Path, progress: Any) -> str:
         algo_class = ALGO_CLASSES.get(spec.algo) or getattr(sb3, spec.algo.upper())
         model = algo_class.load(run_dir / "model.zip", env=model.get_env(), device="cpu")
         model.load_replay_buffer(run_dir / "replay_buffer.pkl")
+        if (run_dir / "random_state.pkl").exists():  # load() reseeded everything from the seed
+            set_random_state(model, pickle.loads((run_dir / "random_state.pkl").read_bytes()))
         # The row of the last checkpoint may have been lost by a stop just after the checkpoint.
         append_row(csv_path, meta["row"])
-    episode = 0 if meta is None else meta["episode"]
-    if meta is None:
-        append_row(
-            csv_path,
-            dict(algo=spec.algo, env=spec.env_id, seed=spec.seed, episode=0, greedy_return=greedy_return(model, spec.env_id)),
+
+    def evaluation(model: Any, episode: int) -> dict[str, Any]:
+        """The CSV row of the model's greedy return after ``episode`` episodes."""
+        return dict(
+            algo=spec.algo, env=spec.env_id, seed=spec.seed, episode=episode, greedy_return=greedy_return(model, spec.env_id)
         )
 
+    episode = 0 if meta is None else meta["episode"]
+    if meta is None:
+        append_row(csv_path, evaluation(model, 0))
+
+    def checkpoint(model: Any, episode: int) -> None:
+        """Greedy return, checkpoint (model, replay buffer, random state), then the CSV row."""
+        row = evaluation(model, episode)
+        model.save(run_dir / "model.tmp.zip")
+        model.save_replay_buffer(run_dir / "replay_buffer.tmp.pkl")
+        (run_dir / "random_state.tmp.pkl").write_bytes(pickle.dumps(random_state(model)))
+        for name in ("model.zip", "replay_buffer.pkl", "random_state.pkl"):
+            stem, _, suffix = name.partition(".")
+            os.replace(run_dir / f"{stem}.tmp.{suffix}", run_dir / name)
+        meta_tmp = run_dir / "checkpoint.tmp.json"
+        meta_tmp.write_text(json.dumps(dict(episode=episode, num_timesteps=model.num_timesteps, row=row)))
+        os.replace(meta_tmp, meta_path)
+        append_row(csv_path, row)
+
     class GreedyEvaluation(BaseCallback):
-        """Every ``eval_every`` episodes: greedy return, checkpoint, then the CSV row."""
+        """Every ``eval_every`` episodes, once the episode is complete: evaluation, checkpoint, CSV row.
+
+        SB3 calls ``_on_step`` before it stores the step's transition (at an episode's end the only
+        one with sigma(x_k)), resets the noise and updates the networks. So the episode's end is noted
+        there, and the checkpoint is written when the next rollout starts (or training ends), where
+        the state is exactly that of an uninterrupted run between two steps: a resumed run continues
+        with the same buffer, networks, optimiser, noise and random state.
+        """
+
+        pending: int | None = None
 
         def _on_step(self) -> bool:
             nonlocal episode
@@ -237,26 +269,42 @@ def _train(spec: RunSpec, csv_path: Path, run_dir: Path, progress: Any) -> str:
                 if progress is not None:
                     progress.put(1)
                 if episode % spec.eval_every == 0 or episode == spec.episodes:
-                    row = dict(
-                        algo=spec.algo,
-                        env=spec.env_id,
-                        seed=spec.seed,
-                        episode=episode,
-                        greedy_return=greedy_return(self.model, spec.env_id),
-                    )
-                    self.model.save(run_dir / "model.tmp.zip")
-                    self.model.save_replay_buffer(run_dir / "replay_buffer.tmp.pkl")
-                    os.replace(run_dir / "model.tmp.zip", run_dir / "model.zip")
-                    os.replace(run_dir / "replay_buffer.tmp.pkl", run_dir / "replay_buffer.pkl")
-                    meta_tmp = run_dir / "checkpoint.tmp.json"
-                    meta_tmp.write_text(json.dumps(dict(episode=episode, num_timesteps=self.model.num_timesteps, row=row)))
-                    os.replace(meta_tmp, meta_path)
-                    append_row(csv_path, row)
-            return episode < spec.episodes
+                    self.pending = episode
+            return True  # learn() stops after the run's steps, the last transition stored and trained on
+
+        def _on_rollout_start(self) -> None:
+            if self.pending is not None:
+                checkpoint(self.model, self.pending)
+                self.pending = None
+
+        def _on_training_end(self) -> None:
+            self._on_rollout_start()
 
     remaining = total_steps - (0 if meta is None else int(meta["num_timesteps"]))
     model.learn(remaining, callback=GreedyEvaluation(), reset_num_timesteps=meta is None)
     return spec.name
+
+
+def random_state(model: Any) -> dict[str, Any]:
+    """The generators a run draws from: numpy's global one (noise, replay sampling), torch's, Python's, the action space's."""
+    import torch as th
+
+    return dict(
+        numpy=np.random.get_state(),
+        torch=th.get_rng_state(),
+        python=random.getstate(),
+        action_space=model.action_space.np_random.bit_generator.state,
+    )
+
+
+def set_random_state(model: Any, state: dict[str, Any]) -> None:
+    """Restore what :func:`random_state` saved."""
+    import torch as th
+
+    np.random.set_state(state["numpy"])
+    th.set_rng_state(state["torch"])
+    random.setstate(state["python"])
+    model.action_space.np_random.bit_generator.state = state["action_space"]
 
 
 def _exit_with_parent() -> None:

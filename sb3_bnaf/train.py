@@ -81,8 +81,14 @@ def main(argv: Sequence[str] | None = None, prog: str = "python -m sb3_bnaf.trai
     int
         0 (errors raise, as in the Zoo; argparse exits with status 2 on bad arguments).
     """
+    import multiprocessing
+
     import rl_zoo3.train
 
+    # The Zoo's --vec-env subproc starts workers from a forkserver, which must import this package to
+    # know its environment ids. A program-wide setting, so it is made here in the program's entry
+    # point, not as a side effect of importing the package.
+    multiprocessing.set_forkserver_preload(["sb3_bnaf"])
     own, zoo_argv = split_arguments(sys.argv[1:] if argv is None else argv, prog)
     if any(arg == "-h" or (arg.startswith("--he") and "--help".startswith(arg)) for arg in zoo_argv):
         print(_OWN_HELP)

@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import os
 import runpy
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -17,6 +15,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.logger import KVWriter, Logger
 from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 import sb3_bnaf
@@ -150,7 +149,8 @@ def test_seeding_reproduces_a_short_run_exactly(algo):
 
 @pytest.mark.parametrize("vec_env_cls", [DummyVecEnv, SubprocVecEnv])
 def test_vec_envs_with_several_envs(vec_env_cls):
-    env = make_vec_env(VDP, n_envs=2, vec_env_cls=vec_env_cls)
+    # A worker started from the forkserver has not imported sb3_bnaf: the "module:" prefix makes gymnasium do it.
+    env = make_vec_env(f"sb3_bnaf:{VDP}", n_envs=2, vec_env_cls=vec_env_cls)
     noise = DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=4)
     model = small_model(GBBNAF, env, action_noise=noise, learning_starts=64)
     model.learn(2 * 110 + 20)
@@ -224,6 +224,12 @@ def test_float64_observations_are_cast_like_sb3_does():
     model.learn(64)
 
 
+def test_importing_the_package_changes_no_multiprocessing_setting():
+    script = "import multiprocessing.forkserver as f; import sb3_bnaf; print(f._forkserver._preload_modules)"
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0 and result.stdout.strip() in ("[]", "['__main__']"), result.stdout + result.stderr
+
+
 def test_user_problem_in_subprocesses():
     """A problem made of lambdas reaches SubprocVecEnv workers and comes back (RB-BNAF reads it)."""
     from sb3_bnaf import ControlProblemEnv
@@ -246,6 +252,44 @@ def test_rb_and_gb_refuse_normalised_observations():
     small_model(BNAF, VecNormalize(make_vec_env(VDP)))  # BNAF does not read the problem
 
 
+def test_rb_and_gb_refuse_normalised_rewards():
+    """P = r dt and mu~ = 1/2 r^-1 g^T grad_x V hold for the raw reward, not one divided by a running std."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    for algo in (RBBNAF, GBBNAF):
+        with pytest.raises(ValueError, match="norm_reward=False"):
+            small_model(algo, VecNormalize(make_vec_env(VDP), norm_obs=False, norm_reward=True))
+        small_model(algo, VecNormalize(make_vec_env(VDP), norm_obs=False, norm_reward=False))
+    small_model(NAF, VecNormalize(make_vec_env(VDP), norm_obs=False, norm_reward=True))
+
+
+class BatchNormExtractor(BaseFeaturesExtractor):
+    """Batch norm of the observation: its running statistics move only in training mode."""
+
+    def __init__(self, observation_space):
+        super().__init__(observation_space, features_dim=observation_space.shape[0])
+        self.norm = th.nn.BatchNorm1d(observation_space.shape[0])
+
+    def forward(self, observations):
+        return self.norm(observations)
+
+
+@pytest.mark.parametrize("algo", [NAF, GBBNAF])
+def test_a_batch_norm_extractor_trains_in_training_mode_and_its_target_follows(algo):
+    policy_kwargs = dict(SMALL, features_extractor_class=BatchNormExtractor)
+    model = small_model(algo, learning_starts=32, policy_kwargs=policy_kwargs, seed=0)
+    model.learn(120)
+    online = model.q_net.features_extractor.norm
+    target = model.q_net_target.features_extractor.norm
+    # The observations [t, x] have a mean far from BatchNorm's initial 0 (t alone averages about 1).
+    assert online.running_mean.abs().max() > 0.1 and online.num_batches_tracked.item() > 0
+    th.testing.assert_close(target.running_mean, online.running_mean)
+    th.testing.assert_close(target.running_var, online.running_var)
+    assert not target.training  # the target stays in evaluation mode, as in TD3
+    action, _ = model.predict(model.env.reset(), deterministic=True)  # one observation: evaluation mode
+    assert action.shape == (1, 1)
+
+
 def test_nan_loss_is_an_error_not_silent():
     model = small_model(BNAF, learning_rate=1e12, learning_starts=32)
     with pytest.raises(FloatingPointError, match="learning_rate"):
@@ -259,47 +303,22 @@ def test_saved_model_refers_to_the_paper_problem(tmp_path):
     assert loaded.policy.problem is sb3_bnaf.problems.VAN_DER_POL
 
 
-@pytest.mark.skipif(shutil.which(os.environ.get("CXX", "g++")) is None, reason="torch.compile needs g++")
-def test_torch_compile_with_create_graph_trains_with_the_eager_loss():
-    """GB-BNAF's create_graph=True differentiates grad_x V, which a compiled graph cannot: eager loss, and a warning."""
+@pytest.mark.parametrize("create_graph", [False, True])
+def test_gb_bnaf_trains_with_the_eager_loss_when_asked_to_compile(create_graph):
+    """GB-BNAF's grad_x V inside the loss: the compiled loss was slower (and needed a process-wide switch)."""
     from sb3_bnaf.naf.naf import bellman_loss
 
-    with pytest.warns(UserWarning, match="create_graph=True"):
+    with pytest.warns(UserWarning, match="torch_compile=True is not used"):
         model = GBBNAF(
             "MlpPolicy",
             VDP,
             seed=0,
             batch_size=32,
             torch_compile=True,
-            policy_kwargs=dict(net_arch=[16, 16], create_graph=True),
+            policy_kwargs=dict(net_arch=[16, 16], create_graph=create_graph),
             device="cpu",
         )
     assert model._loss_function is bellman_loss and model._loss_and_gradients is None
     before = [p.detach().clone() for p in model.q_net.parameters()]
-    model.learn(80)  # failed in the first update when the loss was compiled
+    model.learn(80)
     assert any(not th.equal(a, b) for a, b in zip(before, model.q_net.parameters()))
-
-
-@pytest.mark.skipif(shutil.which(os.environ.get("CXX", "g++")) is None, reason="torch.compile needs g++")
-def test_compiled_gb_bnaf_trains_a_second_architecture_in_the_same_process():
-    """An Optuna study builds many GB-BNAF models in one process; the second architecture's compiled loss failed.
-
-    Its graph got AOTAutograd's donated buffers, which forbid the retain_graph=True of grad_x V in
-    the loss ("compiled with non-empty donated buffers"). Fresh interpreter: the compile cache is per process.
-    """
-    script = """
-import warnings
-import torch as th
-from sb3_bnaf import GBBNAF
-warnings.filterwarnings("ignore")
-for batch, net_arch in ((32, [64, 32, 16]), (64, [128, 64])):
-    model = GBBNAF("MlpPolicy", "sb3_bnaf/DubinsCar-v0", learning_starts=batch, batch_size=batch, torch_compile=True,
-                   policy_kwargs=dict(net_arch=net_arch), seed=0, device="cpu")
-    before = [p.detach().clone() for p in model.q_net.parameters()]
-    model.learn(batch + 5)
-    assert any(not th.equal(a, b) for a, b in zip(before, model.q_net.parameters()))
-    print("trained", net_arch)
-"""
-    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
-    assert result.returncode == 0, result.stderr[-3000:]
-    assert result.stdout.split("\n")[:2] == ["trained [64, 32, 16]", "trained [128, 64]"]

@@ -82,6 +82,45 @@ def test_runs_resume_and_report(tmp_path):
     assert (tmp_path / "docs" / "RESULTS.md").read_text() == text
 
 
+class InterruptAt:
+    """A progress queue that interrupts the run at the end of episode ``episode`` (as Ctrl-C would)."""
+
+    def __init__(self, episode: int) -> None:
+        self.episode, self.seen = episode, 0
+
+    def put(self, _: int) -> None:
+        self.seen += 1
+        if self.seen == self.episode:
+            raise KeyboardInterrupt
+
+
+@pytest.mark.parametrize("algo", ["gb_bnaf", "ddpg"])
+def test_an_interrupted_and_resumed_run_equals_an_uninterrupted_one(tmp_path, algo):
+    """Same rows, replay buffer, networks and noise: the checkpoint is taken between two steps, with the random state."""
+    import pickle
+
+    from stable_baselines3.common.buffers import ReplayBuffer
+
+    spec = RunSpec(algo, "sb3_bnaf/Pendulum-v0", 0, episodes=5, eval_every=2)
+    whole = tmp_path / "whole"
+    run(spec, whole / "paper.csv", whole / "runs")
+    parts = tmp_path / "parts"
+    with pytest.raises(KeyboardInterrupt):
+        run(spec, parts / "paper.csv", parts / "runs", progress=InterruptAt(3))  # the checkpoint of episode 2 is kept
+    assert [r["episode"] for r in read_rows(parts / "paper.csv")] == [0, 2]
+    run(spec, parts / "paper.csv", parts / "runs")
+    assert read_rows(parts / "paper.csv") == read_rows(whole / "paper.csv")
+    buffers = []
+    for root in (whole, parts):
+        with open(root / "runs" / spec.name / "replay_buffer.pkl", "rb") as f:
+            buffers.append(pickle.load(f))
+    a, b = buffers
+    assert isinstance(a, ReplayBuffer) and a.pos == b.pos == 5 * 50  # every transition, the terminal ones too
+    for field in ("observations", "next_observations", "actions", "rewards", "dones"):
+        np.testing.assert_array_equal(getattr(a, field)[: a.pos], getattr(b, field)[: b.pos], err_msg=field)
+    assert np.count_nonzero(a.dones[: a.pos]) == 5
+
+
 def test_late_median_and_targets_table():
     rows = [
         dict(algo="rb_bnaf", env="sb3_bnaf/VanDerPol-v0", seed=s, episode=e, greedy_return=-float(e + s))

@@ -226,26 +226,67 @@ def test_custom_initial_state_and_reset() -> None:
     np.testing.assert_array_equal(env.initial_state, [0.5, -0.5])
 
 
+BLOW_UP = ControlAffineProblem(
+    name="blow-up",
+    horizon=10.0,
+    low=[-1.0],
+    high=[1.0],
+    initial_state=[1e100],
+    drift=lambda t, x, ops: ops.stack([x[0] * x[0]]),  # x' = x^2: 1e100 -> 1e200 -> inf
+    control_matrix=lambda t, x, ops: ops.matrix([[1.0]]),
+    control_cost=1.0,
+    terminal_reward=lambda x, ops: -x[0],
+)
+
+
 @pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
-def test_diverging_state_raises_and_ends_the_episode() -> None:
-    problem = ControlAffineProblem(
-        name="blow-up",
-        horizon=10.0,
-        low=[-1.0],
-        high=[1.0],
-        initial_state=[1e100],
-        drift=lambda t, x, ops: ops.stack([x[0] * x[0]]),  # x' = x^2: 1e100 -> 1e200 -> inf
-        control_matrix=lambda t, x, ops: ops.matrix([[1.0]]),
-        control_cost=1.0,
-        terminal_reward=lambda x, ops: -x[0],
-    )
-    env = ControlProblemEnv(problem, dt=1.0, integrator="euler", substeps=1)
+def test_diverging_state_raises_on_request_and_ends_the_episode() -> None:
+    env = ControlProblemEnv(BLOW_UP, dt=1.0, integrator="euler", substeps=1, on_divergence="raise")
     env.reset()
     with pytest.raises(FloatingPointError, match="diverged"):
         for _ in range(10):
             env.step(np.zeros(1, dtype=np.float32))
     with pytest.raises(RuntimeError):
         env.step(np.zeros(1, dtype=np.float32))
+
+
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
+def test_diverging_state_terminates_the_episode_with_the_penalty_by_default() -> None:
+    env = ControlProblemEnv(BLOW_UP, dt=1.0, integrator="euler", substeps=1, initial_state=[1e30], divergence_penalty=250.0)
+    env.reset()
+    # 1e30 -> 1e60 is finite in float64 but not in float32 (the observation's type): that step diverges.
+    obs, reward, terminated, truncated, info = env.step(np.zeros(1, dtype=np.float32))
+    assert (reward, terminated, truncated, info) == (-250.0, True, False, {"diverged": True, "divergence_penalty": 250.0})
+    np.testing.assert_array_equal(obs, np.array([1.0, 1e30], dtype=np.float32))  # the last finite state
+    with pytest.raises(RuntimeError):
+        env.step(np.zeros(1, dtype=np.float32))
+    env.reset()
+    assert env.state[0] == 1e30
+
+
+def test_van_der_pol_from_a_huge_state_overflows_into_a_terminated_episode() -> None:
+    # The scalar integrator raised a bare OverflowError here before (x**2 of a huge float).
+    env = gym.make("sb3_bnaf/VanDerPol-v0", initial_state=[50.0, 50.0])
+    env.reset()
+    obs, reward, terminated, _, info = env.step(np.ones(1, dtype=np.float32))
+    assert terminated and info["diverged"] and reward == -1000.0 and np.all(np.isfinite(obs))
+    raising = gym.make("sb3_bnaf/VanDerPol-v0", initial_state=[50.0, 50.0], on_divergence="raise")
+    raising.reset()
+    with pytest.raises(FloatingPointError, match="diverged"):
+        raising.step(np.ones(1, dtype=np.float32))
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(on_divergence="ignore"), "on_divergence"),
+        (dict(divergence_penalty=-1.0), "divergence_penalty"),
+        (dict(divergence_penalty=float("nan")), "divergence_penalty"),
+    ],
+)
+def test_bad_divergence_settings(kwargs: dict, match: str) -> None:
+    with pytest.raises(ValueError, match=match):
+        ControlProblemEnv(BLOW_UP, **kwargs)
 
 
 # ------------------------------------------------------------------------------ env checkers

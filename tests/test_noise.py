@@ -6,9 +6,25 @@ import copy
 
 import numpy as np
 import pytest
-from stable_baselines3.common.noise import VectorizedActionNoise
+from stable_baselines3.common.env_util import make_vec_env
 
-from sb3_bnaf import DecayingOrnsteinUhlenbeckNoise
+from sb3_bnaf import NAF, ControlAffineProblem, DecayingOrnsteinUhlenbeckNoise, register_problem
+
+SHORT = "sb3_bnaf_tests/TenSteps-v0"  # episodes of 10 steps
+register_problem(
+    SHORT,
+    ControlAffineProblem(
+        name="ten steps",
+        horizon=1.0,
+        low=[-1.0],
+        high=[1.0],
+        initial_state=[1.0],
+        drift=lambda t, x, ops: ops.stack([0.0]),
+        control_matrix=lambda t, x, ops: ops.matrix([[1.0]]),
+        control_cost=1.0,
+        terminal_reward=lambda x, ops: -(x[0] ** 2),
+    ),
+)
 
 
 def test_ou_recursion_and_linear_decay_to_the_floor():
@@ -45,17 +61,81 @@ def test_a_reset_without_steps_is_not_an_episode():
 
 
 def test_vectorized_copies_share_the_episode_count_but_not_the_process():
-    vectorized = VectorizedActionNoise(DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=8), n_envs=3)
+    vectorized = DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=8).vectorized(3)
     samples = vectorized()
     assert samples.shape == (3, 1) and len(set(samples[:, 0])) == 3
     vectorized.reset([0])
     vectorized.reset([2])
     assert all(n.episodes == 2 for n in vectorized.noises)
     assert vectorized.noises[1].noise_prev[0] != 0 and vectorized.noises[0].noise_prev[0] == 0
-    clone = copy.deepcopy(vectorized.noises[0])
-    clone()
-    clone.reset()
-    assert vectorized.noises[0].episodes == 3
+
+
+def test_a_deep_copy_counts_its_own_episodes():
+    original = DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=8)
+    original()
+    original.reset()
+    clone = copy.deepcopy(original)  # e.g. the noise of a second model
+    for _ in range(3):
+        clone()
+        clone.reset()
+    assert (original.episodes, clone.episodes) == (1, 4)
+    # A deep copy of vectorised copies keeps their sharing among themselves, not with the source.
+    vectorized = original.vectorized(2)
+    twin = copy.deepcopy(vectorized)
+    twin()
+    twin.reset([0])
+    assert [n.episodes for n in twin.noises] == [2, 2] and [n.episodes for n in vectorized.noises] == [1, 1]
+
+
+class RecordingNoise(DecayingOrnsteinUhlenbeckNoise):
+    """Records every draw (the factor and the scaled noise)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.draws = []
+
+    def __call__(self):
+        value = super().__call__()
+        self.draws.append((self.factor, *value))
+        return value
+
+
+def noise_sequence(chunks, n_envs=1):
+    """The noise an NAF run draws in ``learn`` calls of ``chunks`` steps (no updates: learning starts later)."""
+    env = make_vec_env(SHORT, n_envs=n_envs)
+    noise = RecordingNoise(action_dim=1, decay_episodes=200)
+    model = NAF("MlpPolicy", env, action_noise=noise, learning_starts=10**7, seed=3, policy_kwargs=dict(net_arch=[8]))
+    for i, steps in enumerate(chunks):
+        model.learn(steps, reset_num_timesteps=i == 0)
+    noises = model.action_noise.noises if n_envs > 1 else [model.action_noise]
+    draws = np.concatenate([n.draws for n in noises])  # each copy of a vectorised noise records its own
+    return draws, [n.episodes for n in noises], model.replay_buffer.actions[: model.replay_buffer.pos].copy()
+
+
+@pytest.mark.parametrize(
+    "chunks",
+    [
+        [30 * 10] * 10,  # 10 chunks of 30 episodes of 10 steps
+        [304, 299, 3, 300, 600, 1494],  # chunks that end inside episodes
+    ],
+)
+def test_chunked_learning_draws_the_noise_of_one_learn_call(chunks):
+    whole, whole_episodes, whole_actions = noise_sequence([3000])
+    parts, parts_episodes, parts_actions = noise_sequence(chunks)
+    assert whole_episodes == parts_episodes == [300]
+    assert whole[-1, 0] == pytest.approx(0.01)  # the decay reached its floor after 200 episodes
+    np.testing.assert_array_equal(parts, whole)
+    np.testing.assert_array_equal(parts_actions, whole_actions)
+
+
+def test_chunked_learning_with_several_envs_counts_every_finished_episode():
+    whole, whole_episodes, _ = noise_sequence([2 * 1000], n_envs=2)
+    parts, parts_episodes, _ = noise_sequence([2 * 333, 2 * 333, 2 * 334], n_envs=2)
+    assert whole_episodes == parts_episodes == [200, 200]  # shared: the total over both environments
+    assert len(parts) == len(whole) == 2 * 1000
+    # The last draw of each copy comes after 99 episodes of each environment: 198 in all.
+    assert whole[-1, 0] == pytest.approx(1 - 198 * 0.99 / 200)
+    np.testing.assert_allclose(parts[:, 0], whole[:, 0])
 
 
 @pytest.mark.parametrize(

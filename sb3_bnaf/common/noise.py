@@ -2,18 +2,21 @@
 
 from __future__ import annotations
 
-import copy
-from typing import Any
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 import numpy as np
-from stable_baselines3.common.noise import ActionNoise
+from stable_baselines3.common.noise import ActionNoise, VectorizedActionNoise
 
 
-class _DecaySchedule:
-    """Episodes finished so far, shared by the per-environment copies of one noise."""
+class DecaySchedule:
+    """The count of finished episodes that sets the factor; one object shared by the copies that use it."""
 
     def __init__(self) -> None:
         self.episodes = 0
+
+
+_DecaySchedule = DecaySchedule  # its former name, which models saved before carry in their pickles
 
 
 class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
@@ -27,8 +30,19 @@ class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
     process restarts from ``initial_noise`` (zero) at every episode start. With the defaults this
     is the authors' noise: θ = 0.15, σ = 0.3, Δ = 1, factor 1 → 0.01 over the training episodes.
 
-    With ``n_envs > 1`` SB3 gives each environment a copy of this noise; the copies share one
-    episode count, so the decay follows the total number of finished episodes.
+    Only finished episodes are counted. SB3 also calls :meth:`reset` when ``learn()`` starts; the
+    NAF family's ``learn()`` marks that call (:func:`learn_start`), so that chunked training
+    (``learn(..., reset_num_timesteps=False)`` in parts) and a resumed run decay exactly as one
+    ``learn()`` call. Under another algorithm (SB3's DDPG, TD3, SAC), a ``learn()`` that starts in
+    the middle of an episode counts that episode once; one that starts at an episode boundary (a
+    fresh run, or a resume from an episode-end checkpoint) counts nothing.
+
+    Several environments: :meth:`vectorized` makes the per-environment copies that share one
+    episode count, so that the decay follows the total number of finished episodes. The NAF
+    family's ``learn()`` does this itself when it is given one noise and ``n_envs > 1``; with
+    SB3's own algorithms pass ``noise.vectorized(n_envs)``, or each environment's copy (SB3's
+    plain deep copies) counts only its own episodes. A deep copy is independent of the original,
+    as for any Python object.
 
     Parameters
     ----------
@@ -49,6 +63,8 @@ class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
     action_dim:
         m, when ``mean`` is not given.
     """
+
+    _counting = True  # class default: a noise pickled before this attribute existed counts its resets
 
     def __init__(
         self,
@@ -82,7 +98,8 @@ class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
         self.initial_factor = initial_factor
         self.final_factor = final_factor
         self.initial_noise = initial_noise
-        self._schedule = _DecaySchedule()
+        self._schedule = DecaySchedule()
+        self._counting = True
         self.noise_prev = np.zeros_like(self._mu)
         super().__init__()
         self._restart()
@@ -115,22 +132,49 @@ class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
     def reset(self) -> None:
         """Called by SB3 at the end of each episode: count it and restart the process.
 
-        SB3 also resets the noise when ``learn()`` starts; a reset with no noise drawn since the
-        last one is not an episode and is not counted.
+        A reset with no noise drawn since the last one is not an episode and is not counted, nor
+        is one made while :func:`learn_start` is active (SB3's reset when ``learn()`` starts).
         """
-        if self._steps_since_restart > 0:
+        if self._counting and self._steps_since_restart > 0:
             self._schedule.episodes += 1
         self._restart()
 
-    def __deepcopy__(self, memo: dict[int, Any]) -> DecayingOrnsteinUhlenbeckNoise:
-        # SB3's VectorizedActionNoise deep-copies the noise once per environment; the copies keep
-        # their own process state but share the episode count (see the class docstring).
-        clone = copy.copy(self)
-        clone.noise_prev = self.noise_prev.copy()
-        return clone
+    def vectorized(self, n_envs: int) -> VectorizedActionNoise:
+        """SB3's per-environment copies of this noise, all sharing this noise's episode count."""
+        vectorized = VectorizedActionNoise(self, n_envs)
+        for noise in vectorized.noises:
+            noise._schedule = self._schedule  # the copies' own process states stay separate
+        return vectorized
 
     def __repr__(self) -> str:
         return (
             f"DecayingOrnsteinUhlenbeckNoise(mu={self._mu}, sigma={self._sigma}, theta={self._theta}, "
             f"decay_episodes={self.decay_episodes}, factor={self.factor:.3f})"
         )
+
+
+def _decaying_noises(action_noise: ActionNoise | None) -> list[DecayingOrnsteinUhlenbeckNoise]:
+    noises = action_noise.noises if isinstance(action_noise, VectorizedActionNoise) else [action_noise]
+    return [noise for noise in noises if isinstance(noise, DecayingOrnsteinUhlenbeckNoise)]
+
+
+@contextmanager
+def learn_start(action_noise: ActionNoise | None, episode_continues: bool) -> Iterator[None]:
+    """The reset that SB3 makes when ``learn()`` starts is not an episode's end.
+
+    While active, a :class:`DecayingOrnsteinUhlenbeckNoise` (alone or in a vectorised noise) does
+    not count its resets; and where ``episode_continues`` (``learn(..., reset_num_timesteps=False)``
+    on an environment in the middle of an episode), it also keeps its process state, so that the
+    episode goes on with the noise of one uninterrupted ``learn()``.
+    """
+    noises = _decaying_noises(action_noise)
+    saved = [(noise.noise_prev.copy(), noise._steps_since_restart) for noise in noises]
+    for noise in noises:
+        noise._counting = False
+    try:
+        yield
+    finally:
+        for noise, (noise_prev, steps) in zip(noises, saved):
+            noise._counting = True
+            if episode_continues:
+                noise.noise_prev, noise._steps_since_restart = noise_prev, steps

@@ -12,17 +12,19 @@ from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 import torch as th
-import torch._functorch.config as functorch_config
 from gymnasium import spaces
 from stable_baselines3.common.buffers import ReplayBuffer
+from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, ReplayBufferSamples, Schedule
+from stable_baselines3.common.utils import get_parameters_by_name, polyak_update
 from stable_baselines3.common.vec_env import VecEnv
 from torch import nn
 from torch.nn import functional as F
 
+from sb3_bnaf.common.noise import DecayingOrnsteinUhlenbeckNoise, learn_start
 from sb3_bnaf.common.numerics import flush_denormals
 from sb3_bnaf.common.policies import QuadraticPolicy, QuadraticQNetwork
 from sb3_bnaf.common.quadratic import QuadraticParts
@@ -55,30 +57,8 @@ def bellman_loss(
 
 @functools.cache
 def compiled_bellman_loss() -> Callable[..., tuple[th.Tensor, QuadraticParts]]:
-    """``torch.compile(bellman_loss)``, made once per process on first use, without donated buffers.
-
-    GB-BNAF's centre calls ``torch.autograd.grad(..., retain_graph=True)`` inside the loss: it runs
-    the backward of the compiled graph before it (dynamo breaks the graph there) and keeps that
-    graph for ``loss.backward()``. AOTAutograd's donated buffers (saved tensors freed by the first
-    backward) forbid exactly that. Whether a graph gets them depends on the graph, so the second
-    GB-BNAF architecture compiled in one process (an Optuna study) failed in its first update with
-    "This backward function was compiled with non-empty donated buffers". They are switched off
-    while this function compiles; they only save memory.
-    """
-    compiled = th.compile(bellman_loss)
-
-    @functools.wraps(bellman_loss)
-    def without_donated_buffers(*args: Any, **kwargs: Any) -> tuple[th.Tensor, QuadraticParts]:
-        # Compilation (and any recompilation) happens inside the call, so the setting applies to it.
-        # A plain set and restore, not config.patch(), which builds a context object on every training step.
-        saved = functorch_config.donated_buffer
-        functorch_config.donated_buffer = False
-        try:
-            return compiled(*args, **kwargs)
-        finally:
-            functorch_config.donated_buffer = saved
-
-    return without_donated_buffers
+    """``torch.compile(bellman_loss)``, made once per process on first use."""
+    return th.compile(bellman_loss)
 
 
 class BellmanLoss(nn.Module):
@@ -256,24 +236,28 @@ class NAF(OffPolicyAlgorithm):
         self.q_net = self.policy.q_net
         self.q_net_target = self.policy.q_net_target
         compile_loss = self.torch_compile
-        if compile_loss and getattr(self.q_net.centre_source, "create_graph", False):
-            # The loss would differentiate the compiled graph's backward (grad_x V with create_graph),
-            # which AOTAutograd does not support: it fails in the first update. The eager loss is the same.
+        if compile_loss and self.q_net.centre_source.needs_value_gradient:
+            # GB-BNAF takes grad_x V by autograd inside the loss: the graph breaks there, torch.func.grad
+            # does not apply, and the compiled loss measured slower than the eager one (0.92x at one
+            # thread, 0.79x at two; docs/benchmark/THROUGHPUT.md). With create_graph=True it cannot
+            # compile at all, and its retain_graph=True needs AOTAutograd's donated buffers off, a
+            # process-wide switch. So GB-BNAF always trains with the eager loss.
             warnings.warn(
-                f"{type(self).__name__}: torch_compile=True is not used with create_graph=True "
-                "(torch.compile cannot differentiate through grad_x V); training with the eager loss",
+                f"{type(self).__name__}: torch_compile=True is not used (the centre grad_x V is taken by autograd "
+                "inside the loss, which the compiled loss ran slower than the eager one); training with the eager loss",
                 stacklevel=2,
             )
             compile_loss = False
         # torch.compile fuses the loss's forward and backward (one graph instead of ~100 small ops).
         self._loss_function = compiled_bellman_loss() if compile_loss else bellman_loss
-        # Compiled, torch.func.grad makes forward and backward one graph. Not for a centre made from
-        # grad_x V (GB-BNAF), which torch.autograd.grad computes inside the loss.
-        use_func_grad = compile_loss and not self.q_net.centre_source.needs_value_gradient
-        self._loss_and_gradients = compiled_loss_and_gradients() if use_func_grad else None
+        # Compiled, torch.func.grad makes forward and backward one graph.
+        self._loss_and_gradients = compiled_loss_and_gradients() if compile_loss else None
         self._bellman_loss_module = BellmanLoss(self.q_net, self.q_net_target)
         self._params = list(self.q_net.parameters())
         self._target_params = list(self.q_net_target.parameters())
+        # Running statistics (batch norm in a features extractor) are copied to the target, as in TD3.
+        self._batch_norm_stats = get_parameters_by_name(self.q_net, ["running_"])
+        self._batch_norm_stats_target = get_parameters_by_name(self.q_net_target, ["running_"])
 
     def _fill_in_problem(self) -> None:
         """Give the policy the environment's problem and Δt_k (RB-BNAF and GB-BNAF read r and g from it)."""
@@ -281,10 +265,19 @@ class NAF(OffPolicyAlgorithm):
             return  # loading: the saved policy_kwargs already hold them
         self.policy_kwargs = dict(self.policy_kwargs)  # SB3 keeps the caller's dict: do not fill theirs in
         reads_model = self.policy_class.precision_from == "control_cost" or self.policy_class.centre_from == "gradient"
-        if reads_model and self._vec_normalize_env is not None and self._vec_normalize_env.norm_obs:
+        normalize = self._vec_normalize_env
+        if reads_model and normalize is not None and normalize.norm_obs:
             raise ValueError(
                 f"{type(self).__name__} evaluates r(t, x), g(t, x) and grad_x V at the observation, which must be "
                 "the raw [t, x]: do not normalise observations (VecNormalize norm_obs / the Zoo's normalize)"
+            )
+        if reads_model and normalize is not None and normalize.norm_reward:
+            # P = r dt and mu~ = 1/2 r^-1 g^T grad_x V hold for the raw reward -(q + u^T r u) dt. VecNormalize
+            # divides it by a running std of the return, which changes during training, so no fixed
+            # rescaling of r would be exact: refused.
+            raise ValueError(
+                f"{type(self).__name__} builds Q from the problem's r, which is the scale of the raw reward: do not "
+                "normalise rewards (VecNormalize norm_reward=False; in the Zoo, normalize: \"{'norm_reward': False}\")"
             )
         if "problem" not in self.policy_kwargs and self.env.has_attr("problem"):
             self.policy_kwargs["problem"] = self.env.get_attr("problem", [0])[0]
@@ -292,7 +285,8 @@ class NAF(OffPolicyAlgorithm):
             self.policy_kwargs["dt"] = self.env.get_attr("dt_k", [0])[0]
 
     def train(self, gradient_steps: int, batch_size: int = 128) -> None:
-        # No batch norm or dropout in these networks, so SB3's train/eval mode switch is not needed.
+        # As TD3: the online network trains in training mode (batch norm, dropout in an extractor).
+        self.policy.set_training_mode(True)
         self._update_learning_rate(self.policy.optimizer)
         with flush_denormals():  # see flush_denormals: Adam's moments of dead units turn subnormal
             loss_value = self._gradient_steps(gradient_steps, batch_size)
@@ -316,6 +310,7 @@ class NAF(OffPolicyAlgorithm):
             with th.no_grad():
                 # Polyak averaging, theta' <- (1 - tau) theta' + tau theta, in one fused call.
                 th._foreach_lerp_(self._target_params, self._params, self.tau)
+            polyak_update(self._batch_norm_stats, self._batch_norm_stats_target, 1.0)
             losses.append(loss.detach())
         self._n_updates += gradient_steps
         # Kept for the head statistics, which are only computed when the logs are written.
@@ -352,6 +347,22 @@ class NAF(OffPolicyAlgorithm):
             self.logger.record("train/precision_eig_min", eigenvalues.min().item())
             self.logger.record("train/precision_eig_max", eigenvalues.max().item())
 
+    def _setup_learn(
+        self,
+        total_timesteps: int,
+        callback: MaybeCallback = None,
+        reset_num_timesteps: bool = True,
+        tb_log_name: str = "run",
+        progress_bar: bool = False,
+    ) -> tuple[int, BaseCallback]:
+        # One decaying noise for several environments: copies that share its episode count.
+        if isinstance(self.action_noise, DecayingOrnsteinUhlenbeckNoise) and self.n_envs > 1:
+            self.action_noise = self.action_noise.vectorized(self.n_envs)
+        # SB3 resets the noise here; that is not an episode's end, and a continued episode keeps its noise.
+        episode_continues = not reset_num_timesteps and self._last_obs is not None
+        with learn_start(self.action_noise, episode_continues):
+            return super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
+
     def learn(
         self: SelfNAF,
         total_timesteps: int,
@@ -376,6 +387,8 @@ class NAF(OffPolicyAlgorithm):
             "q_net_target",
             "_params",
             "_target_params",
+            "_batch_norm_stats",
+            "_batch_norm_stats_target",
             "_last_parts",
             "_loss_function",
             "_loss_and_gradients",

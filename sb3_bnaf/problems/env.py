@@ -12,6 +12,10 @@ from gymnasium import spaces
 
 from sb3_bnaf.problems.problem import INTEGRATORS, ControlAffineProblem
 
+ON_DIVERGENCE = ("terminate", "raise")
+#: The largest float32: a state beyond it is infinite in the observation.
+FLOAT32_MAX = float(np.finfo(np.float32).max)
+
 
 class ControlProblemEnv(gym.Env):
     r"""The discretised optimal control problem as an episodic MDP, paper (14)-(17).
@@ -37,6 +41,17 @@ class ControlProblemEnv(gym.Env):
         The state x(0); defaults to the problem's z.
     render_mode:
         ``None`` or ``"rgb_array"``.
+    on_divergence:
+        What a step does when the state leaves the finite range (an overflow in the integrator, or
+        a state that is not finite in float32, the observation's type). ``"terminate"`` (default):
+        an exploring agent's diverging episode is data, so the step ends the episode
+        (``terminated=True``) with the reward ``-divergence_penalty``, the observation of the last
+        finite state, and ``info["diverged"] = True``. ``"raise"``: a :class:`FloatingPointError`.
+    divergence_penalty:
+        The (positive) cost of a diverging step under ``on_divergence="terminate"``; the default
+        1000 is far below every return of the paper's problems (the worst seen is about -150), so a
+        diverging episode is never better than a finished one. Its reward replaces the running and
+        terminal rewards of that step, which are not finite or not meaningful there.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -49,6 +64,8 @@ class ControlProblemEnv(gym.Env):
         substeps: int = 10,
         initial_state: Any = None,
         render_mode: str | None = None,
+        on_divergence: str = "terminate",
+        divergence_penalty: float = 1000.0,
     ) -> None:
         if not isinstance(problem, ControlAffineProblem):
             raise TypeError(f"problem must be a ControlAffineProblem, got {type(problem).__name__}")
@@ -61,6 +78,12 @@ class ControlProblemEnv(gym.Env):
             raise ValueError(f"substeps must be an integer >= 1, got {substeps!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
+        if on_divergence not in ON_DIVERGENCE:
+            raise ValueError(f"on_divergence must be one of {ON_DIVERGENCE}, got {on_divergence!r}")
+        if isinstance(divergence_penalty, bool) or not (
+            isinstance(divergence_penalty, numbers.Real) and math.isfinite(divergence_penalty) and divergence_penalty >= 0
+        ):
+            raise ValueError(f"divergence_penalty must be a finite number >= 0, got {divergence_penalty!r}")
         try:
             x0 = problem.initial_state if initial_state is None else np.asarray(initial_state, dtype=np.float64).reshape(-1)
         except (TypeError, ValueError) as exc:
@@ -76,6 +99,8 @@ class ControlProblemEnv(gym.Env):
         self.dt_k = problem.horizon / self.num_steps
         self.initial_state = x0.copy()  # the problem's z stays untouched whatever is done to this
         self.render_mode = render_mode
+        self.on_divergence = on_divergence
+        self.divergence_penalty = float(divergence_penalty)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(problem.n + 1,), dtype=np.float32)
         self.action_space = spaces.Box(problem.low.astype(np.float32), problem.high.astype(np.float32), dtype=np.float32)
         self._low = tuple(float(v) for v in problem.low)
@@ -142,7 +167,8 @@ class ControlProblemEnv(gym.Env):
         RuntimeError
             Stepping before :meth:`reset` or after the episode terminated.
         FloatingPointError
-            The state became infinite or NaN (the episode is then over).
+            With ``on_divergence="raise"``: the state became infinite or NaN (the episode is then
+            over). By default such a step ends the episode instead (see ``on_divergence``).
         """
         if self._needs_reset:
             raise RuntimeError("the episode is over (or was never started): call reset() before step()")
@@ -164,8 +190,13 @@ class ControlProblemEnv(gym.Env):
         u = tuple([min(max(v, lo), hi) for v, (lo, hi) in zip(u_list, self._bounds)])
         problem, dt_k = self.problem, self.dt_k
         t = self._step_index * dt_k
-        running_cost = problem.running_cost_scalar(t, self._state, u)
-        state = problem.integrate_scalar(t, self._state, u, dt_k, self.integrator, self.substeps)
+        try:
+            running_cost = problem.running_cost_scalar(t, self._state, u)
+            state = problem.integrate_scalar(t, self._state, u, dt_k, self.integrator, self.substeps)
+        except OverflowError:  # math.exp or ** of a huge float: the state is leaving the finite range
+            state = (math.inf,) * problem.n
+        if not all(abs(v) <= FLOAT32_MAX for v in state):  # also False for NaN
+            return self._diverged(state)
         self._state = state
         self._step_index += 1
         reward = -running_cost * dt_k
@@ -176,12 +207,20 @@ class ControlProblemEnv(gym.Env):
             reward += terminal_reward
             info["terminal_reward"] = terminal_reward
             self._needs_reset = True
-        for v in state:
-            if not math.isfinite(v):
-                # A diverged state cannot be continued: the episode is over.
-                self._needs_reset = True
-                raise FloatingPointError(f"{problem.name}: the state diverged to {state} at t = {self.time:g}")
         return self._observation(), float(reward), terminated, False, info
+
+    def _diverged(self, state: tuple[float, ...]) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """End the episode at a state that is not finite: raise, or terminate with the penalty."""
+        self._needs_reset = True  # a diverged state cannot be continued
+        if self.on_divergence == "raise":
+            raise FloatingPointError(
+                f"{self.problem.name}: the state diverged to {state} at t = {self.time + self.dt_k:g} "
+                "(on_divergence='terminate' ends the episode with a penalty instead)"
+            )
+        self._step_index += 1
+        # The last finite state: the transition stays finite, and terminated makes its value unused.
+        info = {"diverged": True, "divergence_penalty": self.divergence_penalty}
+        return self._observation(), -self.divergence_penalty, True, False, info
 
     def render(self) -> np.ndarray | None:
         """The current state as an RGB image (H x W x 3 uint8) with ``render_mode="rgb_array"``, else None."""
