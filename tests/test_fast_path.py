@@ -199,6 +199,7 @@ def test_torch_func_gradients_are_those_of_backward(algo):
 @pytest.mark.parametrize(
     "torch_compile", [False, pytest.param(True, marks=pytest.mark.skipif(not HAS_CXX, reason="torch.compile needs g++"))]
 )
+@pytest.mark.filterwarnings("ignore:.*torch_compile=True is not used:UserWarning")
 def test_same_first_updates_as_the_plain_training_step(algo, torch_compile):
     """Three updates of train() (fused Adam, foreach Polyak, compiled or not) against plain Adam and SB3's polyak_update."""
     model = algo(
@@ -210,10 +211,11 @@ def test_same_first_updates_as_the_plain_training_step(algo, torch_compile):
         torch_compile=torch_compile,
         policy_kwargs=dict(net_arch=[32, 16]),
     )
-    # The compiled path is really the one trained with (one compiled function per process).
-    assert (model._loss_function is compiled_bellman_loss()) is torch_compile
-    # Compiled, torch.func.grad of the loss; not GB-BNAF, whose centre takes autograd.grad inside the loss.
-    assert (model._loss_and_gradients is compiled_loss_and_gradients()) is (torch_compile and algo is not GBBNAF)
+    # The compiled path is really the one trained with (one compiled function per process); GB-BNAF,
+    # whose centre takes autograd.grad inside the loss, always trains with the eager loss.
+    compiled = torch_compile and algo is not GBBNAF
+    assert (model._loss_function is compiled_bellman_loss()) is compiled
+    assert (model._loss_and_gradients is compiled_loss_and_gradients()) is compiled
     model.learn(40)  # fills the buffer; a few updates happen, which is fine: we start from here
     reference = copy.deepcopy(model.policy)
     reference_target = copy.deepcopy(model.policy.q_net_target)

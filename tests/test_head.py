@@ -212,3 +212,46 @@ def test_unknown_squash_and_missing_model_are_errors():
     # Given explicitly, r and g make RB and GB work without a problem.
     policy = make_policy(GBBNAFPolicy, [-1], [1], control_cost=0.05, control_matrix=[[0.0], [1.0]], dt=0.1)
     assert policy.greedy_actions(th.randn(2, 3)).shape == (2, 1)
+
+
+@pytest.mark.parametrize("m", [1, 2])
+def test_advantage_does_not_cancel_in_float32_with_the_centre_far_outside_u(m):
+    """mu~ a thousand half-ranges outside U = [-1, 1]^m, P = r dt as on the target problem (r = 0.001)."""
+    rng = np.random.default_rng(0)
+    batch = 64
+    head = QuadraticHead(-np.ones(m), np.ones(m), bounded=True, squash="clip")
+    centre = rng.choice([-1.0, 1.0], size=(batch, m)) * rng.uniform(900, 1100, size=(batch, m))
+    greedy = np.clip(centre, -1, 1)
+    actions = rng.uniform(-1, 1, size=(batch, m))
+    lower = np.tril(rng.normal(size=(batch, m, m))) * 1e-2
+    precision = lower @ lower.transpose(0, 2, 1) + 1e-4 * np.eye(m)
+    # The paper's form in float64 (exact to ~1e-16 relative to its terms of ~1e6 P): the reference.
+    exact = closed_form_q(np.zeros(batch), centre, precision, greedy, actions)
+
+    def advantage(dtype):
+        parts = QuadraticParts(*(th.as_tensor(a, dtype=dtype) for a in (np.zeros(batch), centre, greedy, precision)))
+        return head.advantage(th.as_tensor(actions, dtype=dtype), parts).double().numpy()
+
+    np.testing.assert_allclose(advantage(th.float64), exact, rtol=1e-9)
+    # float32: relative to the advantage itself (float32's eps is 1.2e-7; the paper's form, computed
+    # in float32, is off by ~eps * |mu~|^2 P, its terms' size: here 4e-4 to 6e-4 of the advantage).
+    np.testing.assert_allclose(advantage(th.float32), exact, rtol=2e-6, atol=0)
+    with th.no_grad():
+        parts32 = QuadraticParts(*(th.as_tensor(a, dtype=th.float32) for a in (np.zeros(batch), centre, greedy, precision)))
+        u32 = th.as_tensor(actions, dtype=th.float32)
+        d, e = (u32 - parts32.centre).unsqueeze(-1), (parts32.greedy - parts32.centre).unsqueeze(-1)
+        paper32 = (-(d.transpose(-1, -2) @ parts32.precision @ d) + e.transpose(-1, -2) @ parts32.precision @ e)[:, 0, 0]
+    assert np.max(np.abs(paper32.double().numpy() - exact) / np.abs(exact)) > 1e-4  # what the rearrangement avoids
+
+
+def test_second_difference_of_q_along_u_is_minus_two_p_in_float32():
+    """Q is quadratic in u with curvature -2 P (RB/GB-BNAF: -2 r dt = -2e-4 on the target problem)."""
+    head = QuadraticHead(np.array([-1.0]), np.array([1.0]), bounded=True, squash="clip")
+    centre = th.full((32, 1), 1500.0)
+    parts = QuadraticParts(th.zeros(32), centre, head.squash(centre), th.full((32, 1, 1), 1e-4))
+    u = th.linspace(-0.45, 0.45, 32).unsqueeze(-1)
+    h = 0.5  # u +- h stays in U; the second difference is 5e-5, its float32 rounding ~1e-7
+    q = [head.q_values(u + k * h, parts).double() for k in (-1, 0, 1)]
+    second = (q[0] - 2 * q[1] + q[2]) / h**2
+    # The paper's form in float32 rounds terms of |mu~|^2 P = 225: errors of ~1e-5, 20 % of the signal.
+    np.testing.assert_allclose(second.numpy(), -2e-4, rtol=1e-2)

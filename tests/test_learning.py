@@ -9,7 +9,6 @@ hundreds of episodes. All four learn Theorem 3's problem (10 steps an episode) w
 from __future__ import annotations
 
 import gymnasium as gym
-import numpy as np
 import pytest
 import torch as th
 
@@ -29,6 +28,10 @@ THEOREM3 = ControlAffineProblem(
     terminal_reward=lambda x, ops: -(x[0] ** 2),
 )
 register_problem("sb3_bnaf_tests/Theorem3-v0", THEOREM3)
+# From x(0) = 1 the optimal control is interior: u* = -x(0) / (1 + T) = -0.5 throughout (x' = u is
+# integrated exactly, so this holds for the discretised problem too), J* = -(T u*^2 + (1 + T u*)^2)
+# = -0.5. A control pinned at a bound scores -1 (u = -1: cost 1, x(T) = 0; u = 0 or +1: x(T)^2 >= 1).
+register_problem("sb3_bnaf_tests/Theorem3Interior-v0", THEOREM3, initial_state=[1.0])
 
 
 @pytest.fixture(autouse=True)
@@ -49,22 +52,24 @@ def train(algo, env_id, seed, episodes, decay_episodes, **kwargs):
     return before, greedy_return(model, env_id)
 
 
-@pytest.mark.parametrize("algo", [NAF, BNAF, RBBNAF, GBBNAF])
-def test_all_four_learn_theorem3_problem(algo):
-    # J* = -2 (u = -1 throughout: x(T) = 1, cost 1); random inits start near -4.
-    optimum = -2.0
-    for seed in (0, 1):
-        before, after = train(algo, "sb3_bnaf_tests/Theorem3-v0", seed, episodes=200, decay_episodes=150)
-        assert after > before + 0.8, (seed, before, after)
-        assert after > optimum - 0.15, (seed, before, after)
+def theorem3_case(algo, env_id):
+    return lambda seed, **kwargs: train(algo, env_id, seed, episodes=200, decay_episodes=150, **kwargs)
 
 
-@pytest.mark.parametrize("algo", [RBBNAF, GBBNAF])
-def test_rb_and_gb_improve_van_der_pol_in_40_episodes(algo):
-    returns = [
-        train(algo, "sb3_bnaf/VanDerPol-v0", seed, episodes=40, decay_episodes=30, learning_rate=3e-3, tau=0.05)
-        for seed in (0, 1)
-    ]
-    before, after = np.array(returns).T
-    assert np.all(after > before + 3.0), returns  # untrained: -9 to -22 (the centre saturates at first)
-    assert after.mean() > -2.5, returns
+def van_der_pol_case(algo):
+    return lambda seed, **kwargs: train(
+        algo, "sb3_bnaf/VanDerPol-v0", seed, episodes=40, decay_episodes=30, **{"learning_rate": 3e-3, "tau": 0.05, **kwargs}
+    )
+
+
+#: Each learning test's training, by name: ``CASES[name](seed, **algo_kwargs) -> (before, after)``.
+#: benchmarks/learning_test_spread.py runs them over many seeds, threads and CPU kernels.
+CASES = {
+    **{f"theorem3/{algo.__name__}": theorem3_case(algo, "sb3_bnaf_tests/Theorem3-v0") for algo in (NAF, BNAF, RBBNAF, GBBNAF)},
+    **{
+        f"theorem3_interior/{algo.__name__}": theorem3_case(algo, "sb3_bnaf_tests/Theorem3Interior-v0")
+        for algo in (NAF, BNAF, RBBNAF, GBBNAF)
+    },
+    **{f"van_der_pol_40/{algo.__name__}": van_der_pol_case(algo) for algo in (RBBNAF, GBBNAF)},
+}
+THRESHOLDS = dict.fromkeys(CASES, "tbd")

@@ -45,11 +45,11 @@ def clip_box(nu: Array, low: Array, high: Array) -> Array:
     return np.clip(nu, low, high) if isinstance(nu, np.ndarray) else th.clamp(nu, low, high)
 
 
-def quadratic_form(d: th.Tensor, precision: th.Tensor) -> th.Tensor:
-    """``d^T P d`` for a batch: ``d`` is ``(B, m)``, ``P`` is ``(B, m, m)``; returns ``(B,)``."""
-    if precision.shape[-1] == 1:  # m = 1: a product, no matmul (the common case here)
-        return d[..., 0] * precision[..., 0, 0] * d[..., 0]
-    return (d.unsqueeze(-2) @ precision @ d.unsqueeze(-1))[..., 0, 0]
+def bilinear_form(a: th.Tensor, precision: th.Tensor, b: th.Tensor) -> th.Tensor:
+    """``a^T P b`` for a batch: ``a``, ``b`` are ``(B, m)``, ``P`` is ``(B, m, m)``; returns ``(B,)``."""
+    if precision.shape[-1] == 1:
+        return a[..., 0] * precision[..., 0, 0] * b[..., 0]
+    return (a.unsqueeze(-2) @ precision @ b.unsqueeze(-1))[..., 0, 0]
 
 
 class QuadraticParts(NamedTuple):
@@ -110,10 +110,17 @@ class QuadraticHead(nn.Module):
 
     @staticmethod
     def advantage(actions: th.Tensor, parts: QuadraticParts) -> th.Tensor:
-        """A(s,u) = -(u - mu~)^T P (u - mu~) + (mu - mu~)^T P (mu - mu~), shape (B,)."""
-        return -quadratic_form(actions - parts.centre, parts.precision) + quadratic_form(
-            parts.greedy - parts.centre, parts.precision
-        )
+        r"""A(s,u) = -(u - mu~)^T P (u - mu~) + (mu - mu~)^T P (mu - mu~), shape (B,).
+
+        Computed as the same function rearranged, :math:`-(u + \mu - 2\tilde\mu)^T P (u - \mu)`
+        (write u - mu~ = (u - mu) + (mu - mu~) and expand). The paper's form is a difference of two
+        quadratics that are both huge where the centre is far outside U (RB/GB-BNAF's
+        :math:`\tfrac12 r^{-1} g^T \nabla_x V` with a small r), and it cancels in float32; here the
+        large factor multiplies the small u - mu, and nothing cancels. For NAF (mu~ = mu) it is
+        -(u - mu)^T P (u - mu).
+        """
+        step = actions - parts.greedy
+        return -bilinear_form(step + 2 * (parts.greedy - parts.centre), parts.precision, step)
 
     def q_values(self, actions: th.Tensor, parts: QuadraticParts) -> th.Tensor:
         """Q(s, u) = V(s) + A(s, u) for real actions u, shape (B,)."""
