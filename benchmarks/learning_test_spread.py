@@ -25,6 +25,8 @@ from pathlib import Path
 import torch as th
 
 ROOT = Path(__file__).resolve().parents[1]
+#: The variables that force torch, MKL and oneDNN onto other kernels (a stand-in for another CPU).
+KERNEL_VARIABLES = ("ATEN_CPU_CAPABILITY", "MKL_ENABLE_INSTRUCTIONS", "ONEDNN_MAX_CPU_ISA")
 
 
 def _learning_tests():
@@ -48,7 +50,7 @@ def main() -> None:
         report(args.report, tests)
         return
     th.set_num_threads(args.threads)
-    kernels = "/".join(os.environ.get(k, "-") for k in ("ATEN_CPU_CAPABILITY", "MKL_ENABLE_INSTRUCTIONS", "ONEDNN_MAX_CPU_ISA"))
+    kernels = "/".join(os.environ.get(k, "-") for k in KERNEL_VARIABLES)
     setting = dict(threads=args.threads, kernels=kernels, capability=th.backends.cpu.get_cpu_capability(), broken=args.broken)
     done = set()
     if args.out.exists():
@@ -76,14 +78,17 @@ def report(path: Path, tests) -> None:
     for row in rows:
         s = row["setting"]
         groups.setdefault((row["case"], s["broken"], s["threads"], s["capability"], s["kernels"]), []).append(row)
-    print("| case | lr = 0 | threads | torch CPU capability | forced kernels | seeds | worst after | median after | best after | worst after - before | threshold |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    columns = ["case", "lr = 0", "threads", "torch CPU capability", "forced kernels", "seeds"]
+    columns += ["worst after", "median after", "best after", "worst after - before", "threshold"]
+    print("| " + " | ".join(columns) + " |")
+    print("|" + "---|" * len(columns))
     for (case, broken, threads, capability, kernels), group in sorted(groups.items()):
         after = [r["after"] for r in group]
         gain = [r["after"] - r["before"] for r in group]
         print(
-            f"| {case} | {'yes' if broken else 'no'} | {threads} | {capability} | {kernels} | {len(group)} | {min(after):.4f} | "
-            f"{statistics.median(after):.4f} | {max(after):.4f} | {min(gain):.4f} | {tests.THRESHOLDS[case]} |"
+            f"| {case} | {'yes' if broken else 'no'} | {threads} | {capability} | {kernels} | {len(group)} | "
+            f"{min(after):.4f} | {statistics.median(after):.4f} | {max(after):.4f} | {min(gain):.4f} | "
+            f"{tests.THRESHOLDS[case]} |"
         )
 
 
