@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from sb3_bnaf.problems.problem import ControlAffineProblem
+from sb3_bnaf.problems.problem import ControlAffineProblem, pickle_by_reference
 
 VAN_DER_POL = ControlAffineProblem(
     name="Van der Pol",
@@ -82,18 +82,11 @@ PAPER_PROBLEMS: dict[str, ControlAffineProblem] = {
     "sb3_bnaf/TargetProblem-v0": TARGET_PROBLEM,
 }
 
-#: id() of each problem above -> its name in this module (how they pickle, see ControlAffineProblem).
-PAPER_PROBLEM_NAMES: dict[int, str] = {
-    id(problem): name
-    for name, problem in (
-        ("VAN_DER_POL", VAN_DER_POL),
-        ("PENDULUM", PENDULUM),
-        ("DUBINS_CAR", DUBINS_CAR),
-        ("TARGET_PROBLEM", TARGET_PROBLEM),
-    )
-}
+# The problems pickle as references to their definitions here (see ControlAffineProblem.__reduce_ex__).
+for _attribute in ("VAN_DER_POL", "PENDULUM", "DUBINS_CAR", "TARGET_PROBLEM"):
+    pickle_by_reference(globals()[_attribute], __name__, _attribute)
 
 
 def paper_problem(name: str) -> ControlAffineProblem:
-    """One of the problems above by its name in this module (the unpickling of a paper problem)."""
+    """One of the problems above by its name in this module: how models saved before 2026-12-16 unpickle them."""
     return globals()[name]

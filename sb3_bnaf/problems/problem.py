@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import math
 import numbers
 from collections.abc import Callable, Sequence
@@ -135,17 +136,14 @@ class ControlAffineProblem:
         return self
 
     def __reduce_ex__(self, protocol: Any) -> Any:
-        # The paper's problems pickle as a reference to their definition: their functions are
-        # lambdas, which plain pickle (SubprocVecEnv's pipes) cannot send, and a saved model then
-        # always gets the definition of the installed package. Other problems pickle by value
-        # (cloudpickle, used by ``model.save``, handles lambdas).
-        from sb3_bnaf.problems import paper
-
-        name = paper.PAPER_PROBLEM_NAMES.get(id(self))
-        if name is not None:
-            return paper.paper_problem, (name,)
-        # Other problems travel by value through cloudpickle, so that their lambdas reach a
-        # SubprocVecEnv worker too; rebuilding them validates them again.
+        # A problem defined as a module constant (the paper's, see pickle_by_reference) pickles as a
+        # reference to its definition: its functions are lambdas, which plain pickle (SubprocVecEnv's
+        # pipes) cannot send, and a saved model then always gets the definition of the installed
+        # package. Other problems travel by value through cloudpickle (used by ``model.save``), so
+        # that their lambdas reach a SubprocVecEnv worker too; rebuilding them validates them again.
+        reference = _PICKLED_BY_REFERENCE.get(id(self))
+        if reference is not None:
+            return problem_by_reference, reference
         import cloudpickle
 
         arguments = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.init}
@@ -385,6 +383,25 @@ def _check_integrator(integrator: str, substeps: int) -> None:
         raise ValueError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
     if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
         raise ValueError(f"substeps must be an integer >= 1, got {substeps!r}")
+
+
+#: id() of a problem that pickles as a reference -> (module, attribute) where it is defined.
+_PICKLED_BY_REFERENCE: dict[int, tuple[str, str]] = {}
+
+
+def pickle_by_reference(problem: ControlAffineProblem, module: str, attribute: str) -> ControlAffineProblem:
+    """Make ``problem`` pickle as the reference ``module.attribute`` (a module-level constant), not by value.
+
+    For a problem defined in an importable module: the unpickling imports that module and takes
+    the constant, so its lambdas need not be pickled. Returns the problem.
+    """
+    _PICKLED_BY_REFERENCE[id(problem)] = (module, attribute)
+    return problem
+
+
+def problem_by_reference(module: str, attribute: str) -> ControlAffineProblem:
+    """The problem ``module.attribute`` (the unpickling of :func:`pickle_by_reference`)."""
+    return getattr(importlib.import_module(module), attribute)
 
 
 def _rebuild_problem(arguments: bytes) -> ControlAffineProblem:
