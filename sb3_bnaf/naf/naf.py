@@ -84,7 +84,7 @@ def loss_and_gradients(
     The same numbers as ``bellman_loss`` followed by ``loss.backward()``. Under ``torch.compile``,
     ``torch.func.grad`` puts the forward and the backward in one graph, with no autograd engine and
     no separate backward function between them: on the 2-core CPU VM, 0.69 of the time per gradient
-    of the compiled loss and ``backward()`` (``benchmarks/func_grad_ab.py``).
+    of the compiled loss and ``backward()`` (``benchmarks/experiments/func_grad_ab.py``).
     """
 
     def loss_of(values: tuple[th.Tensor, ...]) -> tuple[th.Tensor, tuple[th.Tensor, QuadraticParts]]:

@@ -1,6 +1,6 @@
 """A/B: the compiled update with ``torch.func.grad`` against the compiled loss and ``backward()``.
 
-    python benchmarks/func_grad_ab.py [--algo bnaf] [--updates 300] [--repeats 7]
+    python benchmarks/experiments/func_grad_ab.py [--algo bnaf] [--updates 300] [--repeats 7]
 
 Both variants compute the loss and its gradient for one fixed replay batch of a model on
 ``sb3_bnaf/Pendulum-v0`` (256-128 networks, batch 128, one torch thread, subnormals flushed):

@@ -1,6 +1,6 @@
 """A/B: does compiling Adam's step and the Polyak update pay, on top of the compiled loss?
 
-    python benchmarks/compiled_optimizer_ab.py [--updates 300] [--repeats 5]
+    python benchmarks/experiments/compiled_optimizer_ab.py [--updates 300] [--repeats 5]
 
 Both variants run the update of ``NAF.train`` on one fixed replay batch of a BNAF model on
 ``sb3_bnaf/Pendulum-v0`` (256-128 networks, batch 128, one torch thread, subnormals flushed), with

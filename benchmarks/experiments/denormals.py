@@ -1,6 +1,6 @@
 """The cost of subnormal numbers in Adam's moments, and what flushing them saves.
 
-    python benchmarks/denormals.py [--algo bnaf] [--train-steps 2000] [--repeats 5]
+    python benchmarks/experiments/denormals.py [--algo bnaf] [--train-steps 2000] [--repeats 5]
 
 Trains a model on ``sb3_bnaf/Pendulum-v0`` (one torch thread), counts the subnormal entries of
 Adam's first moments (dead ReLU units: their gradient is exactly zero, so their moment decays
