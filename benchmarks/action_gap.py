@@ -41,7 +41,7 @@ from pathlib import Path
 import numpy as np
 from tqdm.auto import tqdm
 
-from sb3_bnaf.optimal import OptimalSolution, _Discretised, _is_autonomous, _refine, solve
+from sb3_bnaf.optimal import Discretised, OptimalSolution, is_autonomous, refine, solve
 from sb3_bnaf.problems.env import ControlProblemEnv
 
 ENV_IDS = ("sb3_bnaf/VanDerPol-v0", "sb3_bnaf/Pendulum-v0", "sb3_bnaf/DubinsCar-v0", "sb3_bnaf/TargetProblem-v0")
@@ -50,16 +50,16 @@ ENV_IDS = ("sb3_bnaf/VanDerPol-v0", "sb3_bnaf/Pendulum-v0", "sb3_bnaf/DubinsCar-
 GLOBAL_DP_POINTS = 161  # grid points per state dimension of a tail's DP (its rollout is refined by L-BFGS-B)
 
 
-def tail_problem(solution: OptimalSolution, state: np.ndarray, num_steps: int) -> _Discretised:
+def tail_problem(solution: OptimalSolution, state: np.ndarray, num_steps: int) -> Discretised:
     """The problem of the last ``num_steps`` steps from ``state`` (the problems are autonomous)."""
-    return _Discretised(solution.problem, solution.dt, num_steps, solution.integrator, solution.substeps, state)
+    return Discretised(solution.problem, solution.dt, num_steps, solution.integrator, solution.substeps, state)
 
 
 def check_autonomous(solution: OptimalSolution) -> None:
     """Raise unless f, g, q and r are independent of t: a tail is solved as a problem starting at t = 0."""
     disc = tail_problem(solution, solution.initial_state, solution.num_steps)
     box = np.stack([solution.states.min(axis=0) - 1.0, solution.states.max(axis=0) + 1.0], axis=1)
-    if not _is_autonomous(disc, box, np.random.default_rng(0)):
+    if not is_autonomous(disc, box, np.random.default_rng(0)):
         raise ValueError(
             f"action_gap.py needs an autonomous problem (f, g, q and r independent of t); {solution.problem_name!r} is not"
         )
@@ -87,7 +87,7 @@ def free_return(solution: OptimalSolution, step: int, max_iter: int, global_tail
     state, remaining = solution.states[step], solution.num_steps - step
     tail = tail_problem(solution, state, remaining)
     warm = solution.controls[step:]
-    value, _ = _refine(tail, warm, max_iter)
+    value, _ = refine(tail, warm, max_iter)
     value = max(value, tail.simulate(warm)[0])
     return max(value, global_return(solution, state, remaining)) if global_tails else value
 
@@ -109,7 +109,7 @@ def _fixed_first_action(
         return tail_problem(solution, solution.states[step], 1).simulate(action[None])[0], warm
     running_reward, next_state = _after_action(solution, step, action)
     tail = tail_problem(solution, next_state, remaining - 1)
-    value, controls = _refine(tail, warm, max_iter)
+    value, controls = refine(tail, warm, max_iter)
     warm_value = tail.simulate(warm)[0]
     return (running_reward + value, controls) if value >= warm_value else (running_reward + warm_value, warm)
 

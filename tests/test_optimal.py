@@ -152,7 +152,7 @@ def test_value_bounds_simple_policies(coarse_pendulum: OptimalSolution) -> None:
         value, _ = replay(PENDULUM, controls, **kwargs)
         assert value <= coarse_pendulum.value + 1e-12
     # The same bound holds for many random sequences, evaluated in a batch.
-    disc = optimal._Discretised(gym.make(PENDULUM, **kwargs).unwrapped.problem, 0.25, k, "euler", 1, np.array([math.pi, 0]))
+    disc = optimal.Discretised(gym.make(PENDULUM, **kwargs).unwrapped.problem, 0.25, k, "euler", 1, np.array([math.pi, 0]))
     values, _ = disc.batch_returns(rng.uniform(-2.0, 2.0, size=(2000, k, 1)))
     assert np.max(values) <= coarse_pendulum.value + 1e-9
 
@@ -160,7 +160,7 @@ def test_value_bounds_simple_policies(coarse_pendulum: OptimalSolution) -> None:
 @pytest.mark.parametrize("env_id", [VAN_DER_POL, "sb3_bnaf/DubinsCar-v0", TARGET])
 def test_gradient_matches_finite_differences(env_id: str) -> None:
     env = gym.make(env_id).unwrapped
-    disc = optimal._Discretised(env.problem, env.dt_k, env.num_steps, env.integrator, env.substeps, env.initial_state)
+    disc = optimal.Discretised(env.problem, env.dt_k, env.num_steps, env.integrator, env.substeps, env.initial_state)
     rng = np.random.default_rng(0)
     controls = rng.uniform(disc.low, disc.high, size=(disc.k, disc.m)) * 0.9
     value, grad, _ = disc.value_and_grad(controls)
