@@ -34,7 +34,8 @@ import multiprocessing
 import os
 import pickle
 import random
-from collections.abc import Iterator
+import time
+from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -179,39 +180,62 @@ def _build_model(spec: RunSpec, run_dir: Path) -> Any:
 
 def run(spec: RunSpec, csv_path: Path, runs_root: Path, progress: Any = None) -> str:
     """Train one run to its end, resuming from its checkpoint; returns its name."""
-    import torch as th
-
-    th.set_num_threads(1)  # small networks: more threads only contend (several workers run at once)
-    run_dir = runs_root / spec.name
-    run_dir.mkdir(parents=True, exist_ok=True)
-    # One process per run: a second one would train on the same checkpoint and mix the rows. The
-    # lock is released explicitly: a frame kept alive by a stored traceback would otherwise hold it.
+    # One process per run: a second one would train on the same checkpoint and mix the rows.
     lock_dir = csv_path.parent / f".{csv_path.stem}.locks"  # beside the CSV that the run writes to
+    with _run_lock(lock_dir, spec):
+        if needs_training(spec, csv_path, runs_root):
+            train_run(spec, runs_root / spec.name, lambda row: append_row(csv_path, row), progress)
+    return spec.name
+
+
+@contextlib.contextmanager
+def _run_lock(lock_dir: Path, spec: RunSpec) -> Iterator[None]:
+    # Released explicitly: a frame kept alive by a stored traceback would otherwise hold it.
     lock_dir.mkdir(parents=True, exist_ok=True)
     with open(lock_dir / f"{spec.name.replace('/', '-')}.lock", "w") as lock:
         try:
             fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             raise RuntimeError(f"the run {spec.name} is being trained by another process") from None
-        return _train(spec, csv_path, run_dir, progress)
+        yield
 
 
-def _train(spec: RunSpec, csv_path: Path, run_dir: Path, progress: Any) -> str:
+def needs_training(spec: RunSpec, csv_path: Path, runs_root: Path) -> bool:
+    """Whether the run has episodes left; an unfinished run without its checkpoint gets its CSV rows dropped.
+
+    The checks that read the CSV, made by whoever owns it (the local run, or a cluster's driver).
+    """
+    meta_path = runs_root / spec.name / "checkpoint.json"
+    if meta_path.exists():
+        return json.loads(meta_path.read_text())["episode"] < spec.episodes
+    if spec.episodes in run_episodes(csv_path, spec):
+        return False  # finished where its checkpoints were (e.g. another machine): the CSV is the result
+    # Unfinished and its checkpoint is not here: it restarts, and its rows would mix two trainings.
+    dropped = drop_rows(csv_path, spec)
+    if dropped:
+        print(f"{spec.name}: no checkpoint in {runs_root / spec.name}; restarting it and replacing its {dropped} rows")
+    return True
+
+
+def train_run(spec: RunSpec, run_dir: Path, report_row: Callable[[dict[str, Any]], None], progress: Any = None) -> None:
+    """Train the run from its checkpoint in ``run_dir`` (or from scratch) to its end.
+
+    Every evaluation's row goes to ``report_row`` right after its checkpoint is on disk: appended
+    to the CSV by a local run, sent to the driver by a cluster's worker. A resumed run reports its
+    checkpoint's row again (it may have been lost by a stop just after the checkpoint): the CSV
+    takes a row once.
+    """
+    import torch as th
     from stable_baselines3.common.callbacks import BaseCallback
 
     from sb3_bnaf.zoo import ALGO_CLASSES
 
+    th.set_num_threads(1)  # small networks: more threads only contend (several workers run at once)
+    run_dir.mkdir(parents=True, exist_ok=True)
     meta_path = run_dir / "checkpoint.json"
     meta = json.loads(meta_path.read_text()) if meta_path.exists() else None
     if meta is not None and meta["episode"] >= spec.episodes:
-        return spec.name
-    if meta is None:
-        if spec.episodes in run_episodes(csv_path, spec):
-            return spec.name  # finished where its checkpoints were (e.g. another machine): the CSV is the result
-        # Unfinished and its checkpoint is not here: it restarts, and its rows would mix two trainings.
-        dropped = drop_rows(csv_path, spec)
-        if dropped:
-            print(f"{spec.name}: no checkpoint in {run_dir}; restarting it and replacing its {dropped} rows")
+        return
     model, total_steps = _build_model(spec, run_dir)
     if meta is not None:
         import stable_baselines3 as sb3
@@ -221,8 +245,7 @@ def _train(spec: RunSpec, csv_path: Path, run_dir: Path, progress: Any) -> str:
         model.load_replay_buffer(run_dir / "replay_buffer.pkl")
         if (run_dir / "random_state.pkl").exists():  # load() reseeded everything from the seed
             set_random_state(model, pickle.loads((run_dir / "random_state.pkl").read_bytes()))
-        # The row of the last checkpoint may have been lost by a stop just after the checkpoint.
-        append_row(csv_path, meta["row"])
+        report_row(meta["row"])
 
     def evaluation(model: Any, episode: int) -> dict[str, Any]:
         """The CSV row of the model's greedy return after ``episode`` episodes."""
@@ -232,7 +255,7 @@ def _train(spec: RunSpec, csv_path: Path, run_dir: Path, progress: Any) -> str:
 
     episode = 0 if meta is None else meta["episode"]
     if meta is None:
-        append_row(csv_path, evaluation(model, 0))
+        report_row(evaluation(model, 0))
 
     def checkpoint(model: Any, episode: int) -> None:
         """Greedy return, checkpoint (model, replay buffer, random state), then the CSV row."""
@@ -246,7 +269,7 @@ def _train(spec: RunSpec, csv_path: Path, run_dir: Path, progress: Any) -> str:
         meta_tmp = run_dir / "checkpoint.tmp.json"
         meta_tmp.write_text(json.dumps(dict(episode=episode, num_timesteps=model.num_timesteps, row=row)))
         os.replace(meta_tmp, meta_path)
-        append_row(csv_path, row)
+        report_row(row)
 
     class GreedyEvaluation(BaseCallback):
         """Every ``eval_every`` episodes, once the episode is complete: evaluation, checkpoint, CSV row.
@@ -282,7 +305,6 @@ def _train(spec: RunSpec, csv_path: Path, run_dir: Path, progress: Any) -> str:
 
     remaining = total_steps - (0 if meta is None else int(meta["num_timesteps"]))
     model.learn(remaining, callback=GreedyEvaluation(), reset_num_timesteps=meta is None)
-    return spec.name
 
 
 def random_state(model: Any) -> dict[str, Any]:
@@ -363,6 +385,89 @@ def run_all(specs: list[RunSpec], workers: int, csv_path: Path, runs_root: Path)
                 pending -= finished
                 with contextlib.suppress(Exception):
                     bar.update(progress.get(timeout=1.0))
+
+
+# ============================================================================ on a Dask cluster
+CLUSTER_EXTRA = "pip install 'sb3-bnaf[cluster]'"
+
+
+class _QueueProgress:
+    """A worker's progress and rows, sent to the driver through one Dask queue."""
+
+    def __init__(self, queue_name: str) -> None:
+        from distributed import Queue
+
+        self.queue = Queue(queue_name)
+
+    def put(self, episodes: int) -> None:
+        self.queue.put(("episodes", episodes))
+
+    def report_row(self, row: dict[str, Any]) -> None:
+        self.queue.put(("row", row))
+
+
+def _cluster_task(spec: RunSpec, runs_root: str, queue_name: str) -> str:
+    """One run on a Dask worker: its checkpoints in the shared ``runs_root``, its rows to the driver."""
+    channel = _QueueProgress(queue_name)
+    with _run_lock(Path(runs_root) / ".locks", spec):
+        train_run(spec, Path(runs_root) / spec.name, channel.report_row, channel)
+    return spec.name
+
+
+def run_on_cluster(specs: list[RunSpec], scheduler: Any, csv_path: Path, runs_root: Path, max_resubmits: int = 3) -> None:
+    """Run the specs on a running Dask cluster; only this process (the driver) writes the CSV.
+
+    Each run is one task; its worker writes checkpoints to ``runs_root``, which every worker must
+    see (a shared file system), and sends its rows here, where they are appended as they come. A
+    run whose worker dies is run again by another worker from its last checkpoint (Dask retries a
+    task whose worker was lost; a task that still fails is resubmitted up to ``max_resubmits``
+    times). A rerun of the same command skips the finished runs, as the local path does.
+
+    Parameters
+    ----------
+    scheduler:
+        The scheduler's address (``tcp://host:8786``) or anything ``distributed.Client`` accepts.
+    """
+    try:
+        from distributed import Client, Queue
+    except ImportError:
+        raise SystemExit(f"--scheduler needs Dask's distributed package: {CLUSTER_EXTRA}") from None
+    from tqdm import tqdm
+
+    runs_root = runs_root.resolve()
+    todo = [s for s in specs if needs_training(s, csv_path, runs_root)]
+    total = sum(s.episodes for s in specs)
+    start = sum(min(done_episodes(s, runs_root, csv_path), s.episodes) for s in specs)
+    with Client(scheduler) as client, tqdm(total=total, initial=start, unit="episode") as bar:
+        print(f"{len(specs)} runs, {len(specs) - len(todo)} finished; {len(todo)} to run on {scheduler}")
+        queue = Queue(f"sb3-bnaf-benchmark-{os.getpid()}-{id(client)}", client=client)
+
+        def submit(spec: RunSpec) -> Any:
+            return client.submit(_cluster_task, spec, str(runs_root), queue.name, pure=False)
+
+        def drain() -> None:
+            while queue.qsize():
+                kind, item = queue.get()
+                if kind == "row":
+                    append_row(csv_path, item)
+                else:
+                    bar.update(item)
+
+        pending = {submit(spec): (spec, 0) for spec in todo}
+        while pending:
+            drain()
+            for future in [f for f in pending if f.done()]:
+                spec, resubmits = pending.pop(future)
+                drain()  # the task's last rows went out before it finished
+                if future.status == "finished":
+                    bar.write(f"finished {future.result()}")
+                elif resubmits < max_resubmits:
+                    bar.write(f"{spec.name} failed ({future.exception()!r}); resubmitted from its last checkpoint")
+                    pending[submit(spec)] = (spec, resubmits + 1)
+                else:
+                    raise RuntimeError(f"{spec.name} failed {resubmits + 1} times") from future.exception()
+            time.sleep(0.2)
+        drain()
 
 
 # ================================================================================ report
@@ -557,7 +662,13 @@ def _check_conf_file(parser: argparse.ArgumentParser, conf: Path, algos: list[st
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("command", nargs="?", default="run", choices=("run", "report"))
-    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--workers", type=int, default=2, help="local worker processes (without --scheduler)")
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        help=f"a running Dask scheduler (tcp://HOST:8786): each run becomes a task of its workers, which must all see "
+        f"--runs-dir; this process alone writes the CSV ({CLUSTER_EXTRA})",
+    )
     parser.add_argument("--algos", default=",".join(PAPER_ALGOS))
     parser.add_argument("--envs", default=",".join(PAPER_ENVS))
     parser.add_argument("--seeds", default="0,1,2,3,4")
@@ -578,7 +689,9 @@ def main(argv: list[str] | None = None) -> None:
         "(e.g. hyperparams/tuned/rb_bnaf.yml); give such runs their own --csv and --runs-dir",
     )
     parser.add_argument(
-        "--torch-compile", action="store_true", help="train the NAF family with torch_compile=True (DDPG is unchanged)"
+        "--torch-compile",
+        action="store_true",
+        help="train NAF, BNAF and RB-BNAF with torch_compile=True (DDPG and GB-BNAF are unchanged)",
     )
     parser.add_argument("--csv", type=Path, default=DEFAULT_CSV)
     parser.add_argument("--runs-dir", type=Path, default=DEFAULT_RUNS)
@@ -622,7 +735,8 @@ def main(argv: list[str] | None = None) -> None:
 
     # Seed-major order: a partial benchmark has every (algorithm, problem) pair at the lower seeds.
     def overrides(algo: str) -> tuple[tuple[str, Any], ...]:
-        compile_flag = {"torch_compile": True} if args.torch_compile and algo != "ddpg" else {}
+        # GB-BNAF trains with the eager loss whatever the flag says (it warns): the flag is not passed.
+        compile_flag = {"torch_compile": True} if args.torch_compile and algo not in ("ddpg", "gb_bnaf") else {}
         return tuple(sorted({**args.hyperparams, **compile_flag}.items()))
 
     specs = [
@@ -631,7 +745,10 @@ def main(argv: list[str] | None = None) -> None:
         for e in envs
         for a in algos
     ]
-    run_all(specs, args.workers, args.csv, args.runs_dir)
+    if args.scheduler is not None:
+        run_on_cluster(specs, args.scheduler, args.csv, args.runs_dir)
+    else:
+        run_all(specs, args.workers, args.csv, args.runs_dir)
     print(report(args.csv, args.out_dir))
 
 

@@ -305,3 +305,98 @@ def test_action_gap_refuses_a_time_dependent_problem():
     target = solve("sb3_bnaf/TargetProblem-v0", num_starts=64, num_refine=2, max_iter=5)
     with pytest.raises(ValueError, match=r"--global-tails needs n <= 2.*n = 6"):
         action_gap.global_return(target, target.states[0], 10)
+
+
+# ============================================================================= on a Dask cluster
+distributed = pytest.importorskip("distributed", reason="the cluster extra (distributed) is not installed")
+
+
+@pytest.fixture
+def cluster():
+    """A local Dask cluster of two worker processes (each under a nanny that restarts it if it dies)."""
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as local:
+        yield local
+
+
+def _sorted_rows(csv_path):
+    return sorted(read_rows(csv_path), key=lambda r: (r["algo"], r["seed"], r["episode"]))
+
+
+def test_the_benchmark_on_a_dask_cluster_writes_the_csv_of_the_local_pool(tmp_path, cluster):
+    from sb3_bnaf.benchmark import run_on_cluster
+
+    specs = [RunSpec("rb_bnaf", "sb3_bnaf/Pendulum-v0", seed, episodes=2, eval_every=1) for seed in (0, 1)]
+    run_on_cluster(specs, cluster.scheduler_address, tmp_path / "cluster.csv", tmp_path / "cluster_runs")
+    run_all(specs, 1, tmp_path / "local.csv", tmp_path / "local_runs")
+    rows = _sorted_rows(tmp_path / "cluster.csv")
+    assert [(r["seed"], r["episode"]) for r in rows] == [(0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (1, 2)]
+    assert rows == _sorted_rows(tmp_path / "local.csv")
+    assert not (tmp_path / ".cluster.locks").exists()  # the driver took no CSV lock for the workers
+    # A rerun of the same command skips the finished runs: nothing is trained or appended.
+    before = (tmp_path / "cluster.csv").read_text()
+    run_on_cluster(specs, cluster.scheduler_address, tmp_path / "cluster.csv", tmp_path / "cluster_runs")
+    assert (tmp_path / "cluster.csv").read_text() == before
+
+
+def test_a_run_whose_worker_is_killed_is_finished_by_a_worker_with_nothing_lost_or_doubled(tmp_path, cluster):
+    import os
+    import signal
+    import threading
+    import time
+
+    from sb3_bnaf.benchmark import run_on_cluster
+
+    specs = [RunSpec(algo, "sb3_bnaf/Pendulum-v0", 0, episodes=8, eval_every=2) for algo in ("gb_bnaf", "ddpg")]
+    csv_path, runs = tmp_path / "cluster.csv", tmp_path / "runs"
+    killed = []
+
+    def kill_a_busy_worker_after_its_first_checkpoint():
+        deadline = time.monotonic() + 240
+        with distributed.Client(cluster.scheduler_address) as client:
+            while time.monotonic() < deadline and not killed:
+                checkpoints = [p for p in runs.glob("*/*/checkpoint.json")]
+                busy = [address for address, tasks in client.processing().items() if tasks]
+                if checkpoints and busy:
+                    pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
+                    os.kill(pid, signal.SIGKILL)
+                    killed.append(pid)
+                time.sleep(0.2)
+
+    killer = threading.Thread(target=kill_a_busy_worker_after_its_first_checkpoint)
+    killer.start()
+    run_on_cluster(specs, cluster.scheduler_address, csv_path, runs)
+    killer.join()
+    assert killed, "no worker was killed during a run"
+    rows = _sorted_rows(csv_path)
+    # Every evaluation of both runs, once each.
+    assert [(r["algo"], r["episode"]) for r in rows] == [(a, e) for a in ("ddpg", "gb_bnaf") for e in (0, 2, 4, 6, 8)]
+    # The resumed run equals an uninterrupted one (same checkpoints, same random state).
+    run_all(specs, 1, tmp_path / "local.csv", tmp_path / "local_runs")
+    assert rows == _sorted_rows(tmp_path / "local.csv")
+
+
+def test_scheduler_without_distributed_names_the_extra(tmp_path, monkeypatch):
+    import sys
+
+    from sb3_bnaf.benchmark import main
+
+    monkeypatch.setitem(sys.modules, "distributed", None)  # as if it were not installed
+    with pytest.raises(SystemExit, match=r"sb3-bnaf\[cluster\]"):
+        main(
+            [
+                "--scheduler",
+                "tcp://127.0.0.1:8786",
+                "--algos",
+                "naf",
+                "--envs",
+                "sb3_bnaf/Pendulum-v0",
+                "--seeds",
+                "0",
+                "--episodes",
+                "1",
+                "--csv",
+                str(tmp_path / "x.csv"),
+                "--runs-dir",
+                str(tmp_path / "runs"),
+            ]
+        )
