@@ -4,12 +4,17 @@ Every flag of ``rl_zoo3 train`` works unchanged (``--algo``, ``--env``, ``-n``, 
 ``--seed``, ``--eval-freq``, ``-P``, ``-optimize``, ``--storage``, ``-params``, ...); the
 additions are the algorithms ``naf``, ``bnaf``, ``rb_bnaf``, ``gb_bnaf``, the project's
 hyperparameter files, the decaying Ornstein-Uhlenbeck noise and the optimality gap in the
-evaluation logs (see :mod:`sb3_bnaf.zoo` and ``docs/ZOO.md``). One flag is added to the Zoo's:
+evaluation logs (see :mod:`sb3_bnaf.zoo` and ``docs/ZOO.md``). Flags added to the Zoo's:
 
 ``--objective-window K``
     With ``-optimize``: a trial's value (and each report to the pruner) is the mean greedy return
     of its last K evaluations (of ``--n-evaluations``), not the last one alone (default 1, the
     Zoo's objective).
+``--heartbeat-interval S``, ``--grace-period S``, ``--trial-retries N``
+    With ``-optimize`` and an RDB ``--storage`` (SQLite, PostgreSQL, ...): Optuna's heartbeat,
+    on by default (60 s, 180 s, 3 retries). A trial whose worker died (no heartbeat for the grace
+    period) is marked failed when another worker starts a trial, and run again with the same
+    hyperparameters. ``--heartbeat-interval 0`` turns it off (the Zoo's behaviour).
 
 Example::
 
@@ -23,13 +28,17 @@ import contextlib
 import sys
 from collections.abc import Iterator, Sequence
 
-from sb3_bnaf.zoo import patched_experiment_manager, register
+from sb3_bnaf.zoo import TrialHeartbeat, patched_experiment_manager, register
 
 __all__ = ["main", "patched_argv", "split_arguments"]
 
-_OWN_HELP = """sb3_bnaf's addition to the Zoo's arguments below:
+_OWN_HELP = """sb3_bnaf's additions to the Zoo's arguments below:
   --objective-window K  with -optimize: a trial's value is the mean greedy return of its last K
                         evaluations (1 <= K <= --n-evaluations; default 1, the Zoo's last evaluation)
+  --heartbeat-interval S, --grace-period S, --trial-retries N
+                        with -optimize and an RDB --storage: trials write a heartbeat every S seconds
+                        (default 60; 0: off); a running trial without one for the grace period (default
+                        180) counts as dead and is retried with the same hyperparameters (default 3 times)
 """
 
 
@@ -52,16 +61,27 @@ def patched_argv(prog: str, argv: Sequence[str] | None) -> Iterator[None]:
 
 
 def split_arguments(argv: Sequence[str], prog: str) -> tuple[argparse.Namespace, list[str]]:
-    """This package's own flags (``--objective-window``), and the rest for the Zoo's parser.
+    """This package's own flags (``--objective-window``, the heartbeat's), and the rest for the Zoo's parser.
 
     A bad value exits with status 2 and a message naming the flag, as argparse does.
     """
     # No abbreviations: a prefix of one of the Zoo's flags must reach the Zoo's parser untouched.
     parser = argparse.ArgumentParser(prog=prog, add_help=False, allow_abbrev=False)
     parser.add_argument("--objective-window", type=int, default=1, metavar="K")
+    parser.add_argument("--heartbeat-interval", type=int, default=TrialHeartbeat.interval, metavar="S")
+    parser.add_argument("--grace-period", type=int, default=TrialHeartbeat.grace_period, metavar="S")
+    parser.add_argument("--trial-retries", type=int, default=TrialHeartbeat.max_retry, metavar="N")
     own, rest = parser.parse_known_args(list(argv))
     if own.objective_window < 1:
         parser.error(f"argument --objective-window: must be an integer >= 1, got {own.objective_window}")
+    if own.heartbeat_interval < 0:
+        parser.error(f"argument --heartbeat-interval: must be >= 0 seconds (0: off), got {own.heartbeat_interval}")
+    own.heartbeat = None
+    if own.heartbeat_interval > 0:
+        try:
+            own.heartbeat = TrialHeartbeat(own.heartbeat_interval, own.grace_period, own.trial_retries)
+        except ValueError as error:
+            parser.error(f"arguments --heartbeat-interval/--grace-period/--trial-retries: {error}")
     # Whether it is a study (-optimize, or an abbreviation the Zoo accepts) is the experiment manager's check.
     return own, rest
 
@@ -93,7 +113,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "python -m sb3_bnaf.trai
     if any(arg == "-h" or (arg.startswith("--he") and "--help".startswith(arg)) for arg in zoo_argv):
         print(_OWN_HELP)
     register()  # before the Zoo's parser reads ALGOS for its --algo choices
-    with patched_experiment_manager(own.objective_window), patched_argv(prog, zoo_argv):
+    with patched_experiment_manager(own.objective_window, own.heartbeat), patched_argv(prog, zoo_argv):
         rl_zoo3.train.train()
     return 0
 

@@ -30,8 +30,10 @@ import math
 import random
 import time
 from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+from unittest import mock
 
 import gymnasium as gym
 import numpy as np
@@ -54,6 +56,7 @@ __all__ = [
     "PROJECT_ALGOS",
     "ExperimentManager",
     "OptimalityGapEvalCallback",
+    "TrialHeartbeat",
     "WindowedTrialEvalCallback",
     "check_objective_window",
     "convert_naf_params",
@@ -312,6 +315,69 @@ class WindowedTrialEvalCallback(rl_zoo3.callbacks.TrialEvalCallback, _WindowedEv
         self.trial.set_user_attr("objective_window", self.window)
 
 
+# ============================================================================ trials of dead workers
+@dataclass(frozen=True)
+class TrialHeartbeat:
+    """Optuna's heartbeat for a study in an RDB storage, so that a dead worker's trial is retried.
+
+    A running trial writes a heartbeat every ``interval`` seconds. When a worker starts a trial,
+    Optuna first marks every running trial whose last heartbeat is older than ``grace_period`` as
+    failed, and :class:`optuna.storages.RetryFailedTrialCallback` enqueues it again with the same
+    hyperparameters (at most ``max_retry`` times), for the next free worker.
+
+    Parameters
+    ----------
+    interval:
+        Seconds between heartbeats (> 0).
+    grace_period:
+        Seconds without a heartbeat after which a running trial counts as dead (> ``interval``).
+    max_retry:
+        How often a trial is retried (>= 0).
+    """
+
+    interval: float = 60.0
+    grace_period: float = 180.0
+    max_retry: int = 3
+
+    def __post_init__(self) -> None:
+        if not self.interval > 0:
+            raise ValueError(f"the heartbeat interval must be > 0 seconds, got {self.interval}")
+        if not self.grace_period > self.interval:
+            raise ValueError(
+                f"the grace period must be longer than the heartbeat interval ({self.interval} s), got {self.grace_period}"
+            )
+        if not (isinstance(self.max_retry, int) and self.max_retry >= 0):
+            raise ValueError(f"max_retry must be an integer >= 0, got {self.max_retry!r}")
+
+    def storage(self, url: str) -> optuna.storages.RDBStorage:
+        """The RDB storage at ``url`` with this heartbeat and the retry of failed trials."""
+        return optuna.storages.RDBStorage(
+            url,
+            heartbeat_interval=self.interval,
+            grace_period=self.grace_period,
+            failed_trial_callback=optuna.storages.RetryFailedTrialCallback(max_retry=self.max_retry),
+        )
+
+
+@contextlib.contextmanager
+def _study_storage(url: str, storage: optuna.storages.BaseStorage) -> Iterator[None]:
+    """Within the block, the Zoo's ``optuna.create_study(storage=url)`` opens ``storage`` instead.
+
+    The Zoo passes its ``--storage`` string to ``optuna.create_study``; a heartbeat needs a storage
+    object. Only a call with exactly ``url`` is changed (checked, so a Zoo that stops making the
+    call fails in the tests of the heartbeat rather than silently running without it).
+    """
+    create_study = optuna.create_study
+
+    def with_storage(*args: Any, **kwargs: Any) -> optuna.Study:
+        if kwargs.get("storage") == url:
+            kwargs["storage"] = storage
+        return create_study(*args, **kwargs)
+
+    with mock.patch.object(rl_zoo3.exp_manager.optuna, "create_study", with_storage):
+        yield
+
+
 # ============================================================================ experiment manager
 class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
     """The Zoo's experiment manager with the project's hyperparameter files, noise and gap logging.
@@ -329,11 +395,26 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
     * with ``objective_window`` = K > 1, a trial's value (and each report to the pruner) is the
       mean of its last K evaluations (:class:`WindowedTrialEvalCallback`), not the last one.
 
+    * with an RDB storage (``--storage sqlite:///...`` or ``postgresql+psycopg://...``), trials
+      write Optuna's heartbeat (``heartbeat``, a :class:`TrialHeartbeat`; on by default), so that
+      the trial of a worker that died is marked failed and run again by another worker with the
+      same hyperparameters.
+
     :param objective_window: Evaluations a trial's value averages (keyword only; 1, the Zoo's
         objective, by default; at most ``n_evaluations``).
+    :param heartbeat: The heartbeat of trials in an RDB storage (keyword only; None: none).
     """
 
-    def __init__(self, args: Any, algo: str, env_id: str, *positional: Any, objective_window: int = 1, **kwargs: Any) -> None:
+    def __init__(
+        self,
+        args: Any,
+        algo: str,
+        env_id: str,
+        *positional: Any,
+        objective_window: int = 1,
+        heartbeat: TrialHeartbeat | None = TrialHeartbeat(),
+        **kwargs: Any,
+    ) -> None:
         # The Zoo passes ``config`` by keyword; fill it in before the Zoo resolves its default.
         if kwargs.get("config") is None:
             kwargs["config"] = default_config(algo, env_id)
@@ -347,6 +428,7 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
                 "without it; leave it at 1 or add -optimize"
             )
         self.optimal_value: float | None = None
+        self.heartbeat = heartbeat
 
     # ---------------------------------------------------------------------- hyperparameters
     def read_hyperparameters(self) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -410,19 +492,15 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
         all see the same one).
         """
         check_objective_window(self.objective_window, self.n_evaluations)
-        if self.storage is not None and not self.storage.endswith(".log"):
-            initialise_rdb_storage(self.storage)
-        if self.objective_window == 1:
+        with contextlib.ExitStack() as stack:
+            if self.storage is not None and not self.storage.endswith(".log"):
+                initialise_rdb_storage(self.storage)
+                if self.heartbeat is not None:
+                    stack.enter_context(_study_storage(self.storage, self.heartbeat.storage(self.storage)))
+            if self.objective_window != 1:
+                window = functools.partial(WindowedTrialEvalCallback, window=self.objective_window)
+                stack.enter_context(mock.patch.object(rl_zoo3.exp_manager, "TrialEvalCallback", window))
             super().hyperparameters_optimization()
-            return
-        original = rl_zoo3.exp_manager.TrialEvalCallback
-        rl_zoo3.exp_manager.TrialEvalCallback = functools.partial(  # type: ignore[misc]
-            WindowedTrialEvalCallback, window=self.objective_window
-        )
-        try:
-            super().hyperparameters_optimization()
-        finally:
-            rl_zoo3.exp_manager.TrialEvalCallback = original  # type: ignore[misc]
 
     # ---------------------------------------------------------------------------- callbacks
     def create_callbacks(self) -> None:
@@ -624,16 +702,19 @@ def register() -> None:
 
 
 @contextlib.contextmanager
-def patched_experiment_manager(objective_window: int = 1) -> Iterator[None]:
+def patched_experiment_manager(
+    objective_window: int = 1, heartbeat: TrialHeartbeat | None = TrialHeartbeat()
+) -> Iterator[None]:
     """Within the block, ``rl_zoo3.train`` builds this module's :class:`ExperimentManager`.
 
     :param objective_window: Passed on to it (see :class:`ExperimentManager`).
+    :param heartbeat: Passed on to it (see :class:`ExperimentManager`).
     """
     import rl_zoo3.train
 
     register()
     original = rl_zoo3.train.ExperimentManager
-    manager = functools.partial(ExperimentManager, objective_window=objective_window)
+    manager = functools.partial(ExperimentManager, objective_window=objective_window, heartbeat=heartbeat)
     rl_zoo3.train.ExperimentManager = manager  # type: ignore[misc]
     try:
         yield

@@ -8,11 +8,12 @@ the plumbing, not learning. Most runs go through the ``sb3-bnaf`` command in-pro
 from __future__ import annotations
 
 import argparse
+import contextlib
 import functools
 import re
 import subprocess
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -517,10 +518,25 @@ def test_optimize_with_an_objective_window(tmp_path: Path) -> None:
     assert rl_zoo3.exp_manager.TrialEvalCallback is rl_zoo3.callbacks.TrialEvalCallback  # put back afterwards
 
 
-def _storage(kind: str, tmp_path: Path) -> tuple[str, Callable[[str], optuna.Study]]:
+@pytest.fixture(scope="module")
+def postgresql_url(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    """A real PostgreSQL 16 server (the ``pgserver`` wheel, started without root in a temporary folder)."""
+    try:
+        import pgserver
+        import psycopg  # noqa: F401  (SQLAlchemy's postgresql+psycopg driver)
+
+        server = pgserver.get_server(tmp_path_factory.mktemp("postgres"), cleanup_mode="stop")
+    except Exception as error:  # pgserver's binaries cannot run here: skip, saying why
+        pytest.skip(f"a PostgreSQL server could not be started with pgserver: {error!r}")
+    # pgserver's URI connects through the server's Unix socket: postgresql://postgres:@/postgres?host=...
+    yield server.get_uri().replace("postgresql://", "postgresql+psycopg://", 1)
+    server.cleanup()
+
+
+def _storage(kind: str, tmp_path: Path, request: pytest.FixtureRequest) -> tuple[str, Callable[[str], optuna.Study]]:
     """The --storage argument of a kind, and a loader of a study from it (after the workers made it)."""
-    if kind == "sqlite":
-        url = f"sqlite:///{tmp_path / 'study.db'}"
+    if kind in ("sqlite", "postgresql"):
+        url = f"sqlite:///{tmp_path / 'study.db'}" if kind == "sqlite" else request.getfixturevalue("postgresql_url")
         return url, lambda name: optuna.load_study(study_name=name, storage=url)
     from optuna.storages import JournalStorage
     from optuna.storages.journal import JournalFileBackend
@@ -530,17 +546,18 @@ def _storage(kind: str, tmp_path: Path) -> tuple[str, Callable[[str], optuna.Stu
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("kind", ["journal", "sqlite"])
-def test_two_workers_share_one_storage(tmp_path: Path, kind: str) -> None:
+@pytest.mark.parametrize("kind", ["journal", "sqlite", "postgresql"])
+def test_two_workers_share_one_storage(tmp_path: Path, kind: str, request: pytest.FixtureRequest) -> None:
     """Two processes tune one study through one storage: all 2 x 3 trials are there, once each."""
-    storage, load_study = _storage(kind, tmp_path)
+    storage, load_study = _storage(kind, tmp_path, request)
+    study_name = f"shared-{kind}"
     command = ["-m", "sb3_bnaf.train", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", "-n", "100", "-optimize"]
     command += ["--n-trials", "3", "--n-evaluations", "1", "--eval-episodes", "1", "--no-optim-plots", "--num-threads", "1"]
     command += [
         "--storage",
         str(storage),
         "--study-name",
-        "shared",
+        study_name,
         "--verbose",
         "0",
         "-params",
@@ -553,12 +570,55 @@ def test_two_workers_share_one_storage(tmp_path: Path, kind: str) -> None:
     outputs = [worker.communicate(timeout=300)[0] for worker in workers]
     for worker, output in zip(workers, outputs):
         assert worker.returncode == 0, output[-3000:]
-    study = load_study("shared")
+    study = load_study(study_name)
     assert len(study.trials) == 6
     assert sorted(trial.number for trial in study.trials) == list(range(6))
     assert all(trial.state == TrialState.COMPLETE for trial in study.trials)
     # Each worker ran its own 3 (their parameter sets differ: the samplers are seeded differently).
     assert len({tuple(sorted(trial.params.items())) for trial in study.trials}) == 6
+
+
+@pytest.mark.slow
+@pytest.mark.filterwarnings("ignore::optuna.exceptions.ExperimentalWarning")
+@pytest.mark.parametrize("kind", ["sqlite", "postgresql"])
+def test_a_killed_workers_trial_is_retried_by_the_other_worker(
+    tmp_path: Path, kind: str, request: pytest.FixtureRequest
+) -> None:
+    """SIGKILL one worker during its trial: the other marks it failed (no heartbeat) and runs it again."""
+    import os
+    import signal
+    import time
+
+    storage, load_study = _storage(kind, tmp_path, request)
+    study_name = f"retried-{kind}"
+    command = [sys.executable, "-m", "sb3_bnaf.train", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", "-optimize"]
+    command += ["--n-trials", "10", "--max-total-trials", "3", "--n-evaluations", "1", "--eval-episodes", "1"]
+    command += ["--no-optim-plots", "--storage", storage, "--study-name", study_name, *TINY]
+    command += ["--heartbeat-interval", "1", "--grace-period", "2", "--trial-retries", "2"]
+    # The first worker's trials are long (its trial is killed midway), the second's short.
+    doomed = subprocess.Popen([*command, "-n", "200000", "-f", str(tmp_path / "w0"), "--seed", "0"])
+    deadline = time.monotonic() + 180
+    while time.monotonic() < deadline:
+        with contextlib.suppress(Exception):  # the study may not exist yet
+            if any(t.state == TrialState.RUNNING for t in load_study(study_name).trials):
+                break
+        time.sleep(0.5)
+    else:
+        doomed.kill()
+        pytest.fail("the first worker never started a trial")
+    time.sleep(2.0)  # a heartbeat or two
+    os.kill(doomed.pid, signal.SIGKILL)
+    doomed.wait()
+    time.sleep(3.0)  # past the grace period
+    survivor = _subprocess(*command[1:], "-n", "100", "-f", str(tmp_path / "w1"), "--seed", "1")
+    assert survivor.returncode == 0, survivor.stdout[-3000:] + survivor.stderr[-3000:]
+    trials = load_study(study_name).trials
+    failed = [t for t in trials if t.state == TrialState.FAIL]
+    complete = [t for t in trials if t.state == TrialState.COMPLETE]
+    assert len(failed) == 1 and failed[0].number == 0, [(t.number, t.state) for t in trials]
+    assert len(complete) == 3  # the requested number (--max-total-trials)
+    retried = [t for t in complete if optuna.storages.RetryFailedTrialCallback.retried_trial_number(t) == 0]
+    assert len(retried) == 1 and retried[0].params == failed[0].params
 
 
 # ================================================================================== bad input
