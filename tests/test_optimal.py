@@ -71,6 +71,7 @@ def test_pendulum_reaches_the_notes_value(pendulum: OptimalSolution) -> None:
 def test_van_der_pol_reaches_the_notes_value() -> None:
     solution = solve(VAN_DER_POL)
     assert solution.value >= NOTES_VALUES[VAN_DER_POL] - 1e-3
+    assert reference_value(VAN_DER_POL) - 1e-3 <= solution.value <= reference_value(VAN_DER_POL) + 1e-9
     value, _ = replay(VAN_DER_POL, solution.controls)
     assert value == pytest.approx(solution.value, abs=1e-6)
 
@@ -93,10 +94,11 @@ def test_stored_value_agrees_with_a_fresh_solve(target: OptimalSolution) -> None
 
 
 def test_stored_value_is_the_best_known(pendulum: OptimalSolution) -> None:
-    # The stored (thorough) value is the best found: a default solve may land in a slightly
-    # worse basin (it does on the pendulum), never in a better one.
+    # The stored value is the best found: a default solve may land in a slightly worse basin (it
+    # does on the pendulum), never in a better one; and the defaults come within 1e-3 of it
+    # (benchmarks/results/optimal_speed.txt: all four problems).
     assert pendulum.value <= reference_value(PENDULUM) + 1e-9
-    assert pendulum.value >= reference_value(PENDULUM) - 0.01
+    assert pendulum.value >= reference_value(PENDULUM) - 1e-3
 
 
 @pytest.mark.parametrize("env_id", sorted(NOTES_VALUES))
@@ -200,3 +202,12 @@ def test_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert png.exists()
     with pytest.raises(SystemExit):
         optimal.main(["--env", PENDULUM, "--dt", "0.5", "--write"])  # only default settings are stored
+
+
+def test_cli_effort_flags(capsys: pytest.CaptureFixture[str]) -> None:
+    assert optimal.main(["--env", PENDULUM, "--dt", "0.5", "--quiet", "--dp-points", "41,61", "--max-iter", "20"]) == 0
+    assert "DP on 41^2, 61^2 grids" in capsys.readouterr().out
+    for bad in (["--dp-points", "41,x"], ["--dp-points", "2"], ["--max-iter", "0"]):
+        with pytest.raises(SystemExit):
+            optimal.main(["--env", PENDULUM, "--dt", "0.5", "--quiet", *bad])
+        assert bad[0] in capsys.readouterr().err

@@ -28,6 +28,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--substeps", type=int, default=None)
     parser.add_argument("--thorough", action="store_true", help="more effort (for regenerating the stored values)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--dp-points", default=None, help="DP grid points per state dimension, comma-separated for several grids (n <= 2)"
+    )
+    parser.add_argument("--max-iter", type=int, default=None, help="L-BFGS-B iterations of a full refinement")
     parser.add_argument("--plot", default=None, help="write a PNG of the solution (with --env all: one per problem)")
     parser.add_argument("--write", action="store_true", help="store the value in the package data (default settings only)")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
@@ -37,9 +41,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     env_kwargs = {key: v for key in ("dt", "integrator", "substeps") if (v := getattr(args, key)) is not None}
     if args.write and env_kwargs:
         parser.error("--write stores values for the default env settings only (drop --dt/--integrator/--substeps)")
+    effort = {}
+    if args.dp_points is not None:
+        try:
+            effort["dp_points"] = [int(p) for p in args.dp_points.split(",")]
+        except ValueError:
+            parser.error(f"argument --dp-points: comma-separated integers expected, got {args.dp_points!r}")
+        if min(effort["dp_points"]) < 3:
+            parser.error(f"argument --dp-points: at least 3 points per dimension, got {args.dp_points!r}")
+    if args.max_iter is not None:
+        if args.max_iter < 1:
+            parser.error(f"argument --max-iter: must be >= 1, got {args.max_iter}")
+        effort["max_iter"] = args.max_iter
     total = 0.0
     for env_id in env_ids:
-        solution = solve(env_id, thorough=args.thorough, seed=args.seed, verbose=not args.quiet, **env_kwargs)
+        solution = solve(env_id, thorough=args.thorough, seed=args.seed, verbose=not args.quiet, **effort, **env_kwargs)
         total += solution.solve_time
         line = f"{solution.problem_name} ({env_id}): J* = {solution.value:.8f}  (k = {solution.num_steps}"
         line += f", {solution.solve_time:.1f} s)"
@@ -57,8 +73,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"    plot: {plot_solution(solution, path)}")
         if args.write:
             command = f"python -m sb3_bnaf.optimal --env {env_id}" + (" --thorough" if args.thorough else "") + " --write"
-            if args.seed:
-                command = command.replace(" --write", f" --seed {args.seed} --write")
+            for flag, value in (("--seed", args.seed or None), ("--dp-points", args.dp_points), ("--max-iter", args.max_iter)):
+                if value is not None:
+                    command = command.replace(" --write", f" {flag} {value} --write")
             stored = write_reference(solution, command)
             print(f"    {'stored in' if stored else 'kept the better stored value in'} {data_path()}")
     if len(env_ids) > 1:

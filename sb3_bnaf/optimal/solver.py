@@ -106,7 +106,9 @@ class _Settings:
     max_iter: int
 
 
-_DEFAULT = _Settings(dp_points=(241,), dp_controls=41, num_starts=8192, num_refine=10, keep=2, brief_fun=60, max_iter=200)
+# Two DP grids: which basin a DP rollout lands in depends on the grid somewhat erratically (one 241^2
+# grid put the pendulum 4e-3 below J*). 1000 iterations: 200 stopped the Dubins car's refinement early.
+_DEFAULT = _Settings(dp_points=(201, 281), dp_controls=41, num_starts=8192, num_refine=10, keep=2, brief_fun=60, max_iter=1000)
 # Which basin a DP rollout lands in depends on the grid somewhat erratically, so the thorough
 # setting tries several resolutions (and refines the best of their rollouts much longer).
 _THOROUGH = _Settings(
@@ -158,8 +160,8 @@ def solve(
         ``"auto"`` (DP for n <= 2, multi-start otherwise), ``"dp"``, ``"multistart"`` or
         ``"both"``.
     dp_points:
-        Grid points per state dimension (default 241), or several resolutions, each giving a
-        rollout to refine (thorough: 201, 241, 281, 321 and 401).
+        Grid points per state dimension, or several resolutions, each giving a rollout to refine
+        (default 201 and 281; thorough: 201, 241, 281, 321 and 401).
     dp_controls:
         Control levels per component of the DP's control set (default 41; 81 when thorough).
         For m >= 2 the per-component levels are ``round(dp_controls ** (1 / m))``.
@@ -172,7 +174,7 @@ def solve(
         Number of distinct best starts refined briefly by L-BFGS-B (default 10; 48 thorough);
         the best two (four) of those are then refined fully.
     max_iter:
-        L-BFGS-B iterations of a full refinement (default 200; 3000 thorough).
+        L-BFGS-B iterations of a full refinement (default 1000; 3000 thorough).
     seed:
         Seed of the random starts (the result is deterministic given the seed).
     verbose:
