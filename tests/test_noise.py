@@ -8,23 +8,10 @@ import numpy as np
 import pytest
 from stable_baselines3.common.env_util import make_vec_env
 
-from sb3_bnaf import NAF, ControlAffineProblem, DecayingOrnsteinUhlenbeckNoise, register_problem
+# Theorem 3's problem of test_learning: episodes of 10 steps (importing it registers the ids).
+from test_learning import INTERIOR_ID as SHORT
 
-SHORT = "sb3_bnaf_tests/TenSteps-v0"  # episodes of 10 steps
-register_problem(
-    SHORT,
-    ControlAffineProblem(
-        name="ten steps",
-        horizon=1.0,
-        low=[-1.0],
-        high=[1.0],
-        initial_state=[1.0],
-        drift=lambda t, x, ops: ops.stack([0.0]),
-        control_matrix=lambda t, x, ops: ops.matrix([[1.0]]),
-        control_cost=1.0,
-        terminal_reward=lambda x, ops: -(x[0] ** 2),
-    ),
-)
+from sb3_bnaf import NAF, DecayingOrnsteinUhlenbeckNoise
 
 
 def test_ou_recursion_and_linear_decay_to_the_floor():
