@@ -35,6 +35,7 @@ import os
 import pickle
 import random
 import time
+import uuid
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
@@ -154,6 +155,10 @@ def drop_rows(csv_path: Path, spec: RunSpec) -> int:
 
 
 # ============================================================================== one run
+#: Each run's evaluations, one JSON line each, beside its checkpoints.
+ROWS_FILE = "rows.jsonl"
+
+
 def _build_model(spec: RunSpec, run_dir: Path) -> Any:
     """The model exactly as ``python -m sb3_bnaf.train`` builds it (the Zoo's experiment manager)."""
     from sb3_bnaf.zoo import ExperimentManager, episode_length, register
@@ -189,14 +194,20 @@ def run(spec: RunSpec, csv_path: Path, runs_root: Path, progress: Any = None) ->
 
 
 @contextlib.contextmanager
-def _run_lock(lock_dir: Path, spec: RunSpec) -> Iterator[None]:
+def _run_lock(lock_dir: Path, spec: RunSpec, wait: float = 0.0) -> Iterator[None]:
+    """Hold the run's lock (waiting up to ``wait`` seconds for another process to release it)."""
     # Released explicitly: a frame kept alive by a stored traceback would otherwise hold it.
     lock_dir.mkdir(parents=True, exist_ok=True)
+    deadline = time.monotonic() + wait
     with open(lock_dir / f"{spec.name.replace('/', '-')}.lock", "w") as lock:
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            raise RuntimeError(f"the run {spec.name} is being trained by another process") from None
+        while True:
+            try:
+                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError:
+                if time.monotonic() >= deadline:
+                    raise RuntimeError(f"the run {spec.name} is being trained by another process") from None
+                time.sleep(2.0)
         yield
 
 
@@ -207,6 +218,7 @@ def needs_training(spec: RunSpec, csv_path: Path, runs_root: Path) -> bool:
     """
     meta_path = runs_root / spec.name / "checkpoint.json"
     if meta_path.exists():
+        merge_run_rows(csv_path, runs_root / spec.name)
         return json.loads(meta_path.read_text())["episode"] < spec.episodes
     if spec.episodes in run_episodes(csv_path, spec):
         return False  # finished where its checkpoints were (e.g. another machine): the CSV is the result
@@ -215,6 +227,15 @@ def needs_training(spec: RunSpec, csv_path: Path, runs_root: Path) -> bool:
     if dropped:
         print(f"{spec.name}: no checkpoint in {runs_root / spec.name}; restarting it and replacing its {dropped} rows")
     return True
+
+
+def merge_run_rows(csv_path: Path, run_dir: Path) -> None:
+    """Append the rows a run kept beside its checkpoints that the CSV lacks (the CSV takes each row once)."""
+    rows_path = run_dir / ROWS_FILE
+    if rows_path.exists():
+        for line in rows_path.read_text().splitlines():
+            if line.strip():
+                append_row(csv_path, json.loads(line))
 
 
 def train_run(spec: RunSpec, run_dir: Path, report_row: Callable[[dict[str, Any]], None], progress: Any = None) -> None:
@@ -247,6 +268,15 @@ def train_run(spec: RunSpec, run_dir: Path, report_row: Callable[[dict[str, Any]
             set_random_state(model, pickle.loads((run_dir / "random_state.pkl").read_bytes()))
         report_row(meta["row"])
 
+    length = total_steps // spec.episodes
+    frequency = model.train_freq
+    if model.n_envs != 1 or (frequency.unit.value == "step" and length % frequency.frequency != 0):
+        # A rollout would end inside an episode: a checkpoint there could not resume the episode.
+        raise ValueError(
+            f"{spec.name}: the benchmark checkpoints between episodes, so it needs n_envs = 1 and a train_freq that "
+            f"divides the episode length ({length} steps), got n_envs = {model.n_envs}, train_freq = {frequency}"
+        )
+
     def evaluation(model: Any, episode: int) -> dict[str, Any]:
         """The CSV row of the model's greedy return after ``episode`` episodes."""
         return dict(
@@ -255,6 +285,7 @@ def train_run(spec: RunSpec, run_dir: Path, report_row: Callable[[dict[str, Any]
 
     episode = 0 if meta is None else meta["episode"]
     if meta is None:
+        (run_dir / ROWS_FILE).unlink(missing_ok=True)  # rows of an earlier training of this run
         report_row(evaluation(model, 0))
 
     def checkpoint(model: Any, episode: int) -> None:
@@ -269,6 +300,10 @@ def train_run(spec: RunSpec, run_dir: Path, report_row: Callable[[dict[str, Any]
         meta_tmp = run_dir / "checkpoint.tmp.json"
         meta_tmp.write_text(json.dumps(dict(episode=episode, num_timesteps=model.num_timesteps, row=row)))
         os.replace(meta_tmp, meta_path)
+        # Also kept beside the checkpoint: whoever owns the CSV merges them (a row whose report was
+        # lost, e.g. by a driver stopped while its workers went on, is not lost with it).
+        with open(run_dir / ROWS_FILE, "a") as rows_file:
+            rows_file.write(json.dumps(row) + "\n")
         report_row(row)
 
     class GreedyEvaluation(BaseCallback):
@@ -282,9 +317,13 @@ def train_run(spec: RunSpec, run_dir: Path, report_row: Callable[[dict[str, Any]
         """
 
         pending: int | None = None
+        finished = False
 
         def _on_step(self) -> bool:
             nonlocal episode
+            if self.finished:
+                # The last checkpoint is written: stop, also where diverged (shorter) episodes left steps over.
+                return False
             for done in self.locals["dones"]:
                 if not done:
                     continue
@@ -293,11 +332,14 @@ def train_run(spec: RunSpec, run_dir: Path, report_row: Callable[[dict[str, Any]
                     progress.put(1)
                 if episode % spec.eval_every == 0 or episode == spec.episodes:
                     self.pending = episode
-            return True  # learn() stops after the run's steps, the last transition stored and trained on
+            return True  # the last transition is stored and trained on before the last checkpoint
 
         def _on_rollout_start(self) -> None:
+            # At a rollout start every environment is between two episodes (train_freq is checked
+            # against the episode length above), so the checkpoint resumes exactly.
             if self.pending is not None:
                 checkpoint(self.model, self.pending)
+                self.finished = self.pending >= spec.episodes
                 self.pending = None
 
         def _on_training_end(self) -> None:
@@ -389,6 +431,8 @@ def run_all(specs: list[RunSpec], workers: int, csv_path: Path, runs_root: Path)
 
 # ============================================================================ on a Dask cluster
 CLUSTER_EXTRA = "pip install 'sb3-bnaf[cluster]'"
+#: Seconds a cluster task waits for another process to release its run.
+CLUSTER_LOCK_WAIT = 3600.0
 
 
 class _QueueProgress:
@@ -409,7 +453,9 @@ class _QueueProgress:
 def _cluster_task(spec: RunSpec, runs_root: str, queue_name: str) -> str:
     """One run on a Dask worker: its checkpoints in the shared ``runs_root``, its rows to the driver."""
     channel = _QueueProgress(queue_name)
-    with _run_lock(Path(runs_root) / ".locks", spec):
+    # A task of an earlier driver (stopped while its workers went on) may still train this run: wait
+    # for it to finish (its checkpoints then say how far it got).
+    with _run_lock(Path(runs_root) / ".locks", spec, wait=CLUSTER_LOCK_WAIT):
         train_run(spec, Path(runs_root) / spec.name, channel.report_row, channel)
     return spec.name
 
@@ -443,7 +489,8 @@ def run_on_cluster(specs: list[RunSpec], scheduler: Any, csv_path: Path, runs_ro
         queue = Queue(f"sb3-bnaf-benchmark-{os.getpid()}-{id(client)}", client=client)
 
         def submit(spec: RunSpec) -> Any:
-            return client.submit(_cluster_task, spec, str(runs_root), queue.name, pure=False)
+            # The run's name in the task's key, so that a dashboard (or a test) can tell which run a worker has.
+            return client.submit(_cluster_task, spec, str(runs_root), queue.name, key=f"{spec.name}-{uuid.uuid4().hex}")
 
         def drain() -> None:
             while queue.qsize():
@@ -454,6 +501,7 @@ def run_on_cluster(specs: list[RunSpec], scheduler: Any, csv_path: Path, runs_ro
                     bar.update(item)
 
         pending = {submit(spec): (spec, 0) for spec in todo}
+        failed: list[str] = []
         while pending:
             drain()
             for future in [f for f in pending if f.done()]:
@@ -461,13 +509,20 @@ def run_on_cluster(specs: list[RunSpec], scheduler: Any, csv_path: Path, runs_ro
                 drain()  # the task's last rows went out before it finished
                 if future.status == "finished":
                     bar.write(f"finished {future.result()}")
-                elif resubmits < max_resubmits:
-                    bar.write(f"{spec.name} failed ({future.exception()!r}); resubmitted from its last checkpoint")
+                    continue
+                error = future.exception() if future.status == "error" else future.status
+                if resubmits < max_resubmits:
+                    bar.write(f"{spec.name} failed ({error!r}); resubmitted from its last checkpoint")
                     pending[submit(spec)] = (spec, resubmits + 1)
                 else:
-                    raise RuntimeError(f"{spec.name} failed {resubmits + 1} times") from future.exception()
+                    failed.append(f"{spec.name}: {error!r}")  # the other runs go on
             time.sleep(0.2)
         drain()
+        for spec in specs:  # rows whose report did not arrive (kept beside the checkpoints)
+            merge_run_rows(csv_path, runs_root / spec.name)
+        queue.close()
+    if failed:
+        raise RuntimeError(f"{len(failed)} run(s) failed {max_resubmits + 1} times: " + "; ".join(failed))
 
 
 # ================================================================================ report

@@ -108,7 +108,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "python -m sb3_bnaf.trai
     # The Zoo's --vec-env subproc starts workers from a forkserver, which must import this package to
     # know its environment ids. A program-wide setting, so it is made here in the program's entry
     # point, not as a side effect of importing the package.
-    multiprocessing.set_forkserver_preload(["sb3_bnaf"])
+    multiprocessing.set_forkserver_preload(["__main__", "sb3_bnaf"])  # "__main__": Python's default
     own, zoo_argv = split_arguments(sys.argv[1:] if argv is None else argv, prog)
     if any(arg == "-h" or (arg.startswith("--he") and "--help".startswith(arg)) for arg in zoo_argv):
         print(_OWN_HELP)

@@ -465,13 +465,16 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
             n_actions = env.action_space.shape[0]
             where = f"{self.config} ({self.env_name.gym_id})"
             decay_episodes = _decay_episodes(hyperparams, budget, where)
-            hyperparams["action_noise"] = make_decaying_noise(
+            noise = make_decaying_noise(
                 n_actions,
                 hyperparams["noise_std"],
                 decay_episodes,
                 theta=hyperparams.get("noise_theta", 0.15),
                 final_factor=hyperparams.get("noise_final_factor", 0.01),
             )
+            # Several environments: copies that share one episode count, also for SB3's own algorithms
+            # (DDPG, TD3, SAC), whose plain per-environment copies would each count their own.
+            hyperparams["action_noise"] = noise.vectorized(env.num_envs) if env.num_envs > 1 else noise
             print(f"Applying {DECAYING_OU} noise with std {hyperparams['noise_std']}, decaying over {decay_episodes} episodes")
             for key in ("noise_type", "noise_std", *_DECAY_KEYS):
                 hyperparams.pop(key, None)

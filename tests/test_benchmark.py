@@ -308,12 +308,16 @@ def test_action_gap_refuses_a_time_dependent_problem():
 
 
 # ============================================================================= on a Dask cluster
-distributed = pytest.importorskip("distributed", reason="the cluster extra (distributed) is not installed")
+needs_distributed = pytest.mark.skipif(
+    importlib.util.find_spec("distributed") is None, reason="the cluster extra (distributed) is not installed"
+)
 
 
 @pytest.fixture
 def cluster():
     """A local Dask cluster of two worker processes (each under a nanny that restarts it if it dies)."""
+    import distributed
+
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as local:
         yield local
 
@@ -322,7 +326,8 @@ def _sorted_rows(csv_path):
     return sorted(read_rows(csv_path), key=lambda r: (r["algo"], r["seed"], r["episode"]))
 
 
-def test_the_benchmark_on_a_dask_cluster_writes_the_csv_of_the_local_pool(tmp_path, cluster):
+@needs_distributed
+def test_the_benchmark_on_a_dask_cluster_writes_the_csv_of_the_local_pool(tmp_path, cluster, capsys):
     from sb3_bnaf.benchmark import run_on_cluster
 
     specs = [RunSpec("rb_bnaf", "sb3_bnaf/Pendulum-v0", seed, episodes=2, eval_every=1) for seed in (0, 1)]
@@ -334,38 +339,54 @@ def test_the_benchmark_on_a_dask_cluster_writes_the_csv_of_the_local_pool(tmp_pa
     assert not (tmp_path / ".cluster.locks").exists()  # the driver took no CSV lock for the workers
     # A rerun of the same command skips the finished runs: nothing is trained or appended.
     before = (tmp_path / "cluster.csv").read_text()
+    capsys.readouterr()
     run_on_cluster(specs, cluster.scheduler_address, tmp_path / "cluster.csv", tmp_path / "cluster_runs")
+    assert "2 runs, 2 finished; 0 to run" in capsys.readouterr().out
     assert (tmp_path / "cluster.csv").read_text() == before
+    # A row whose report never reached the driver (it stopped) is merged from the run's rows file.
+    lines = (tmp_path / "cluster.csv").read_text().splitlines()
+    (tmp_path / "cluster.csv").write_text(
+        "\n".join(line for line in lines if not line.startswith("rb_bnaf,sb3_bnaf/Pendulum-v0,1,2,")) + "\n"
+    )
+    run_on_cluster(specs, cluster.scheduler_address, tmp_path / "cluster.csv", tmp_path / "cluster_runs")
+    assert _sorted_rows(tmp_path / "cluster.csv") == rows
 
 
+@needs_distributed
 def test_a_run_whose_worker_is_killed_is_finished_by_a_worker_with_nothing_lost_or_doubled(tmp_path, cluster):
     import os
     import signal
     import threading
     import time
 
+    import distributed
+
     from sb3_bnaf.benchmark import run_on_cluster
 
     specs = [RunSpec(algo, "sb3_bnaf/Pendulum-v0", 0, episodes=8, eval_every=2) for algo in ("gb_bnaf", "ddpg")]
     csv_path, runs = tmp_path / "cluster.csv", tmp_path / "runs"
-    killed = []
+    killed, stop = [], threading.Event()
 
-    def kill_a_busy_worker_after_its_first_checkpoint():
-        deadline = time.monotonic() + 240
+    def kill_the_worker_of_a_run_past_its_first_checkpoint():
         with distributed.Client(cluster.scheduler_address) as client:
-            while time.monotonic() < deadline and not killed:
-                checkpoints = [p for p in runs.glob("*/*/checkpoint.json")]
-                busy = [address for address, tasks in client.processing().items() if tasks]
-                if checkpoints and busy:
-                    pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
-                    os.kill(pid, signal.SIGKILL)
-                    killed.append(pid)
-                time.sleep(0.2)
+            while not stop.is_set() and not killed:
+                started = {spec.name for spec in specs if (runs / spec.name / "checkpoint.json").exists()}
+                for address, keys in client.processing().items():
+                    # A task's key starts with its run's name: kill a worker whose run will resume.
+                    if any(str(key).startswith(name) for key in keys for name in started):
+                        pid = client.run(os.getpid, workers=[address])[address]
+                        os.kill(pid, signal.SIGKILL)
+                        killed.append(pid)
+                        break
+                time.sleep(0.1)
 
-    killer = threading.Thread(target=kill_a_busy_worker_after_its_first_checkpoint)
+    killer = threading.Thread(target=kill_the_worker_of_a_run_past_its_first_checkpoint, daemon=True)
     killer.start()
-    run_on_cluster(specs, cluster.scheduler_address, csv_path, runs)
-    killer.join()
+    try:
+        run_on_cluster(specs, cluster.scheduler_address, csv_path, runs)
+    finally:
+        stop.set()
+        killer.join(timeout=30)
     assert killed, "no worker was killed during a run"
     rows = _sorted_rows(csv_path)
     # Every evaluation of both runs, once each.
@@ -373,6 +394,12 @@ def test_a_run_whose_worker_is_killed_is_finished_by_a_worker_with_nothing_lost_
     # The resumed run equals an uninterrupted one (same checkpoints, same random state).
     run_all(specs, 1, tmp_path / "local.csv", tmp_path / "local_runs")
     assert rows == _sorted_rows(tmp_path / "local.csv")
+
+
+def test_a_train_freq_that_ends_rollouts_inside_episodes_is_refused(tmp_path):
+    spec = RunSpec("bnaf", "sb3_bnaf/Pendulum-v0", 0, episodes=1, eval_every=1, overrides=(("train_freq", 3),))
+    with pytest.raises(ValueError, match=r"train_freq that divides the episode length \(50 steps\)"):
+        run(spec, tmp_path / "paper.csv", tmp_path / "runs")
 
 
 def test_scheduler_without_distributed_names_the_extra(tmp_path, monkeypatch):

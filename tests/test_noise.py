@@ -120,6 +120,7 @@ def test_chunked_learning_with_several_envs_counts_every_finished_episode():
     parts, parts_episodes, _ = noise_sequence([2 * 333, 2 * 333, 2 * 334], n_envs=2)
     assert whole_episodes == parts_episodes == [200, 200]  # shared: the total over both environments
     assert len(parts) == len(whole) == 2 * 1000
+    np.testing.assert_array_equal(parts, whole)
     # The last draw of each copy comes after 99 episodes of each environment: 198 in all.
     assert whole[-1, 0] == pytest.approx(1 - 198 * 0.99 / 200)
     np.testing.assert_allclose(parts[:, 0], whole[:, 0])

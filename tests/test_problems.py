@@ -385,3 +385,17 @@ def test_integrate_rejects_bad_arguments(integrator: str, substeps: int, match: 
     if match == "integrator":
         with pytest.raises(ValueError, match=match):
             PENDULUM.integrate_scalar(0.0, (0.0, 0.0), (0.0,), 0.1, integrator, substeps)
+
+
+def test_models_saved_before_pickle_by_reference_still_load_the_paper_problems():
+    import pickle
+
+    from sb3_bnaf.problems import PENDULUM
+    from sb3_bnaf.problems.paper import paper_problem
+
+    class Old:  # how a problem of the paper pickled before: paper_problem(name)
+        def __reduce__(self):
+            return paper_problem, ("PENDULUM",)
+
+    assert pickle.loads(pickle.dumps(Old())) is PENDULUM
+    assert pickle.loads(pickle.dumps(PENDULUM)) is PENDULUM  # and now: a reference to the constant

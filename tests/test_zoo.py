@@ -533,8 +533,13 @@ def postgresql_url(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     server.cleanup()
 
 
-def _storage(kind: str, tmp_path: Path, request: pytest.FixtureRequest) -> tuple[str, Callable[[str], optuna.Study]]:
-    """The --storage argument of a kind, and a loader of a study from it (after the workers made it)."""
+def _storage(
+    kind: str, tmp_path: Path, request: pytest.FixtureRequest | None = None
+) -> tuple[str, Callable[[str], optuna.Study]]:
+    """The --storage argument of a kind, and a loader of a study from it (after the workers made it).
+
+    ``request`` is needed for ``"postgresql"`` only (it starts the server fixture).
+    """
     if kind in ("sqlite", "postgresql"):
         url = f"sqlite:///{tmp_path / 'study.db'}" if kind == "sqlite" else request.getfixturevalue("postgresql_url")
         return url, lambda name: optuna.load_study(study_name=name, storage=url)
@@ -597,18 +602,20 @@ def test_a_killed_workers_trial_is_retried_by_the_other_worker(
     command += ["--heartbeat-interval", "1", "--grace-period", "2", "--trial-retries", "2"]
     # The first worker's trials are long (its trial is killed midway), the second's short.
     doomed = subprocess.Popen([*command, "-n", "200000", "-f", str(tmp_path / "w0"), "--seed", "0"])
-    deadline = time.monotonic() + 180
-    while time.monotonic() < deadline:
-        with contextlib.suppress(Exception):  # the study may not exist yet
-            if any(t.state == TrialState.RUNNING for t in load_study(study_name).trials):
-                break
-        time.sleep(0.5)
-    else:
-        doomed.kill()
-        pytest.fail("the first worker never started a trial")
-    time.sleep(2.0)  # a heartbeat or two
-    os.kill(doomed.pid, signal.SIGKILL)
-    doomed.wait()
+    try:
+        deadline = time.monotonic() + 180
+        while time.monotonic() < deadline:
+            with contextlib.suppress(Exception):  # the study may not exist yet
+                if any(t.state == TrialState.RUNNING for t in load_study(study_name).trials):
+                    break
+            time.sleep(0.5)
+        else:
+            pytest.fail("the first worker never started a trial")
+        time.sleep(2.0)  # a heartbeat or two
+        os.kill(doomed.pid, signal.SIGKILL)
+    finally:
+        doomed.kill()  # a no-op when SIGKILL got there first
+        doomed.wait()
     time.sleep(3.0)  # past the grace period
     survivor = _subprocess(*command[1:], "-n", "100", "-f", str(tmp_path / "w1"), "--seed", "1")
     assert survivor.returncode == 0, survivor.stdout[-3000:] + survivor.stderr[-3000:]
@@ -678,3 +685,17 @@ def test_setup_cfg_declares_the_console_script_and_the_files() -> None:
     config.read(REPO / "setup.cfg")
     assert "sb3-bnaf = sb3_bnaf.cli:main" in config["options.entry_points"]["console_scripts"]
     assert "hyperparams/*.yml" in config["options.package_data"]["sb3_bnaf"]
+
+
+def test_decaying_noise_of_several_environments_shares_one_count_for_sb3_algorithms(tmp_path: Path) -> None:
+    """The Zoo's DDPG with n_envs = 2: its copies of the noise count the episodes of both environments."""
+    from stable_baselines3.common.noise import VectorizedActionNoise
+
+    from sb3_bnaf.benchmark import RunSpec, _build_model
+
+    model, _ = _build_model(RunSpec("ddpg", "sb3_bnaf/Pendulum-v0", 0, 2, 1, overrides=(("n_envs", 2),)), tmp_path)
+    noise = model.action_noise
+    assert isinstance(noise, VectorizedActionNoise) and len(noise.noises) == 2
+    noise()
+    noise.reset([0])
+    assert [n.episodes for n in noise.noises] == [1, 1]

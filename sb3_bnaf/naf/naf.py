@@ -18,12 +18,14 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.torch_layers import FlattenExtractor
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, ReplayBufferSamples, Schedule
 from stable_baselines3.common.utils import get_parameters_by_name, polyak_update
 from stable_baselines3.common.vec_env import VecEnv
 from torch import nn
 from torch.nn import functional as F
 
+from sb3_bnaf.common.networks import NUMPY_ACTIVATIONS
 from sb3_bnaf.common.noise import DecayingOrnsteinUhlenbeckNoise, learn_start
 from sb3_bnaf.common.numerics import flush_denormals
 from sb3_bnaf.common.policies import QuadraticPolicy, QuadraticQNetwork
@@ -229,7 +231,8 @@ class NAF(OffPolicyAlgorithm):
 
     def _setup_model(self) -> None:
         # Here, not in __init__, so that load() of a model saved with torch_compile=True checks too.
-        if self.torch_compile and self.device.type == "cpu" and shutil.which(os.environ.get("CXX", "g++")) is None:
+        compiles = self.torch_compile and self.policy_class.centre_from != "gradient"  # GB-BNAF: eager (see below)
+        if compiles and self.device.type == "cpu" and shutil.which(os.environ.get("CXX", "g++")) is None:
             raise ValueError("torch_compile=True needs a C++ compiler for torch.compile on the CPU (g++, or the one in $CXX)")
         self._fill_in_problem()
         super()._setup_model()
@@ -255,6 +258,9 @@ class NAF(OffPolicyAlgorithm):
         self._bellman_loss_module = BellmanLoss(self.q_net, self.q_net_target)
         self._params = list(self.q_net.parameters())
         self._target_params = list(self.q_net_target.parameters())
+        self._mode_dependent = not (
+            type(self.q_net.features_extractor) is FlattenExtractor and type(self.q_net.mlp.activation) in NUMPY_ACTIVATIONS
+        )
         # Running statistics (batch norm in a features extractor) are copied to the target, as in TD3.
         self._batch_norm_stats = get_parameters_by_name(self.q_net, ["running_"])
         self._batch_norm_stats_target = get_parameters_by_name(self.q_net_target, ["running_"])
@@ -285,8 +291,11 @@ class NAF(OffPolicyAlgorithm):
             self.policy_kwargs["dt"] = self.env.get_attr("dt_k", [0])[0]
 
     def train(self, gradient_steps: int, batch_size: int = 128) -> None:
-        # As TD3: the online network trains in training mode (batch norm, dropout in an extractor).
-        self.policy.set_training_mode(True)
+        # As TD3: the online network trains in training mode (batch norm, dropout in an extractor). The
+        # default networks (a flattening extractor, an MLP of a plain activation) behave the same in
+        # both modes, and the switch costs tens of microseconds a step, so they skip it.
+        if self._mode_dependent:
+            self.policy.set_training_mode(True)
         self._update_learning_rate(self.policy.optimizer)
         with flush_denormals():  # see flush_denormals: Adam's moments of dead units turn subnormal
             loss_value = self._gradient_steps(gradient_steps, batch_size)
@@ -389,6 +398,7 @@ class NAF(OffPolicyAlgorithm):
             "_target_params",
             "_batch_norm_stats",
             "_batch_norm_stats_target",
+            "_mode_dependent",
             "_last_parts",
             "_loss_function",
             "_loss_and_gradients",

@@ -43,7 +43,7 @@ class ControlProblemEnv(gym.Env):
         ``None`` or ``"rgb_array"``.
     on_divergence:
         What a step does when the state leaves the finite range (an overflow in the integrator, or
-        a state that is not finite in float32, the observation's type). ``"terminate"`` (default):
+        a state or reward that is not finite in float32, the observation's and SB3's buffer's type). ``"terminate"`` (default):
         an exploring agent's diverging episode is data, so the step ends the episode
         (``terminated=True``) with the reward ``-divergence_penalty``, the observation of the last
         finite state, and ``info["diverged"] = True``. ``"raise"``: a :class:`FloatingPointError`.
@@ -197,15 +197,18 @@ class ControlProblemEnv(gym.Env):
             state = (math.inf,) * problem.n
         if not all(abs(v) <= FLOAT32_MAX for v in state):  # also False for NaN
             return self._diverged(state)
-        self._state = state
-        self._step_index += 1
         reward = -running_cost * dt_k
         info: dict[str, Any] = {"running_cost": running_cost * dt_k}
-        terminated = self._step_index >= self.num_steps
+        terminated = self._step_index + 1 >= self.num_steps
         if terminated:
             terminal_reward = float(problem.sigma(state))
             reward += terminal_reward
             info["terminal_reward"] = terminal_reward
+        if not abs(reward) <= FLOAT32_MAX:  # a reward that float32 (SB3's buffer) holds as inf or NaN
+            return self._diverged(state)
+        self._state = state
+        self._step_index += 1
+        if terminated:
             self._needs_reset = True
         return self._observation(), float(reward), terminated, False, info
 

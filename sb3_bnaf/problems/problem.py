@@ -141,9 +141,9 @@ class ControlAffineProblem:
         # pipes) cannot send, and a saved model then always gets the definition of the installed
         # package. Other problems travel by value through cloudpickle (used by ``model.save``), so
         # that their lambdas reach a SubprocVecEnv worker too; rebuilding them validates them again.
-        reference = _PICKLED_BY_REFERENCE.get(id(self))
-        if reference is not None:
-            return problem_by_reference, reference
+        entry = _PICKLED_BY_REFERENCE.get(id(self))
+        if entry is not None and entry[0] is self:  # the same object, not one that reuses a freed id
+            return problem_by_reference, entry[1:]
         import cloudpickle
 
         arguments = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.init}
@@ -385,8 +385,8 @@ def _check_integrator(integrator: str, substeps: int) -> None:
         raise ValueError(f"substeps must be an integer >= 1, got {substeps!r}")
 
 
-#: id() of a problem that pickles as a reference -> (module, attribute) where it is defined.
-_PICKLED_BY_REFERENCE: dict[int, tuple[str, str]] = {}
+#: id() of a problem that pickles as a reference -> (the problem, module, attribute where it is defined).
+_PICKLED_BY_REFERENCE: dict[int, tuple[ControlAffineProblem, str, str]] = {}
 
 
 def pickle_by_reference(problem: ControlAffineProblem, module: str, attribute: str) -> ControlAffineProblem:
@@ -395,7 +395,7 @@ def pickle_by_reference(problem: ControlAffineProblem, module: str, attribute: s
     For a problem defined in an importable module: the unpickling imports that module and takes
     the constant, so its lambdas need not be pickled. Returns the problem.
     """
-    _PICKLED_BY_REFERENCE[id(problem)] = (module, attribute)
+    _PICKLED_BY_REFERENCE[id(problem)] = (problem, module, attribute)
     return problem
 
 
