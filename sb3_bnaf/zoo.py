@@ -29,6 +29,7 @@ import importlib.resources
 import math
 import random
 import time
+import warnings
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -322,7 +323,7 @@ class TrialHeartbeat:
 
     A running trial writes a heartbeat every ``interval`` seconds. When a worker starts a trial,
     Optuna first marks every running trial whose last heartbeat is older than ``grace_period`` as
-    failed, and :class:`optuna.storages.RetryFailedTrialCallback` enqueues it again with the same
+    failed, and Optuna's retry callback (``RetryHeartbeatStaleTrialCallback``) enqueues it again with the same
     hyperparameters (at most ``max_retry`` times), for the next free worker.
 
     Parameters
@@ -351,12 +352,17 @@ class TrialHeartbeat:
 
     def storage(self, url: str) -> optuna.storages.RDBStorage:
         """The RDB storage at ``url`` with this heartbeat and the retry of failed trials."""
-        return optuna.storages.RDBStorage(
-            url,
-            heartbeat_interval=self.interval,
-            grace_period=self.grace_period,
-            failed_trial_callback=optuna.storages.RetryFailedTrialCallback(max_retry=self.max_retry),
-        )
+        # Optuna 4.9 renamed the retry callback and its argument; older versions know the old names.
+        retry = getattr(optuna.storages, "RetryHeartbeatStaleTrialCallback", None)
+        if retry is not None:
+            callback = {"heartbeat_stale_trial_callback": retry(max_retry=self.max_retry)}
+        else:
+            callback = {"failed_trial_callback": optuna.storages.RetryFailedTrialCallback(max_retry=self.max_retry)}
+        with warnings.catch_warnings():  # the heartbeat is used on purpose: no "experimental feature" warnings
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            return optuna.storages.RDBStorage(
+                url, heartbeat_interval=self.interval, grace_period=self.grace_period, **callback
+            )
 
 
 @contextlib.contextmanager

@@ -624,7 +624,8 @@ def test_a_killed_workers_trial_is_retried_by_the_other_worker(
     complete = [t for t in trials if t.state == TrialState.COMPLETE]
     assert len(failed) == 1 and failed[0].number == 0, [(t.number, t.state) for t in trials]
     assert len(complete) == 3  # the requested number (--max-total-trials)
-    retried = [t for t in complete if optuna.storages.RetryFailedTrialCallback.retried_trial_number(t) == 0]
+    retry = getattr(optuna.storages, "RetryHeartbeatStaleTrialCallback", optuna.storages.RetryFailedTrialCallback)
+    retried = [t for t in complete if retry.retried_trial_number(t) == 0]
     assert len(retried) == 1 and retried[0].params == failed[0].params
 
 

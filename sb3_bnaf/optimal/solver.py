@@ -104,15 +104,27 @@ class _Settings:
     keep: int
     brief_fun: int
     max_iter: int
+    dp_brief_iter: int  # L-BFGS-B iterations of the brief refinement of each DP rollout (several grids)
 
 
 # Two DP grids: which basin a DP rollout lands in depends on the grid somewhat erratically (one 241^2
-# grid put the pendulum 4e-3 below J*). 1000 iterations: 200 stopped the Dubins car's refinement early.
-_DEFAULT = _Settings(dp_points=(201, 281), dp_controls=41, num_starts=8192, num_refine=10, keep=2, brief_fun=60, max_iter=1000)
+# grid put the pendulum 4e-3 below J*). 600 iterations and the best 4 starts refined fully: with 200
+# and 2 the Dubins car's refinement stopped 2.6e-3 below J*, with 1000 and 2 it landed within 1e-3 at
+# two threads but not at one (1.2e-3). benchmarks/results/optimal_speed.txt: all four in 115 s.
+_DEFAULT = _Settings(
+    dp_points=(201, 281), dp_controls=41, num_starts=8192, num_refine=10, keep=4, brief_fun=60, max_iter=600, dp_brief_iter=40
+)
 # Which basin a DP rollout lands in depends on the grid somewhat erratically, so the thorough
 # setting tries several resolutions (and refines the best of their rollouts much longer).
 _THOROUGH = _Settings(
-    dp_points=(201, 241, 281, 321, 401), dp_controls=81, num_starts=65536, num_refine=48, keep=4, brief_fun=150, max_iter=3000
+    dp_points=(201, 241, 281, 321, 401),
+    dp_controls=81,
+    num_starts=65536,
+    num_refine=48,
+    keep=4,
+    brief_fun=150,
+    max_iter=3000,
+    dp_brief_iter=600,
 )
 
 
@@ -172,9 +184,9 @@ def solve(
         Number of structured starts of the multi-start stage (default 8192; 65536 thorough).
     num_refine:
         Number of distinct best starts refined briefly by L-BFGS-B (default 10; 48 thorough);
-        the best two (four) of those are then refined fully.
+        the best four of those are then refined fully.
     max_iter:
-        L-BFGS-B iterations of a full refinement (default 1000; 3000 thorough).
+        L-BFGS-B iterations of a full refinement (default 600; 3000 thorough).
     seed:
         Seed of the random starts (the result is deterministic given the seed).
     verbose:
@@ -210,6 +222,7 @@ def solve(
     dp_controls = settings.dp_controls if dp_controls is None else int(dp_controls)
     num_starts = settings.num_starts if num_starts is None else int(num_starts)
     num_refine = settings.num_refine if num_refine is None else int(num_refine)
+    max_iter_given = max_iter
     max_iter = settings.max_iter if max_iter is None else int(max_iter)
     if method == "auto":
         method = "dp" if disc.n <= 2 else "multistart"
@@ -231,7 +244,10 @@ def solve(
         else:
             keep = min(2, len(rollouts))
             refine_bar = tqdm(total=len(rollouts) + keep, desc="L-BFGS-B", disable=not verbose, leave=False, file=sys.stderr)
-            value, controls, _ = refine_many(disc, rollouts, max_iter // 5, keep, max_iter, refine_bar)
+            # Brief: longer brief refinements of the pendulum's two rollouts wandered into worse basins,
+            # and into which one depended on the rounding of the thread count (-0.0344 at one thread).
+            brief = settings.dp_brief_iter if max_iter_given is None else max(1, max_iter // 5)
+            value, controls, _ = refine_many(disc, rollouts, brief, keep, max_iter, refine_bar)
             candidates.append((value, controls))
             refine_bar.close()
         history["dp_refined"] = candidates[-1][0]
