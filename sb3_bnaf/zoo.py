@@ -354,12 +354,12 @@ class TrialHeartbeat:
         """The RDB storage at ``url`` with this heartbeat and the retry of failed trials."""
         # Optuna 4.9 renamed the retry callback and its argument; older versions know the old names.
         retry = getattr(optuna.storages, "RetryHeartbeatStaleTrialCallback", None)
-        if retry is not None:
-            callback = {"heartbeat_stale_trial_callback": retry(max_retry=self.max_retry)}
-        else:
-            callback = {"failed_trial_callback": optuna.storages.RetryFailedTrialCallback(max_retry=self.max_retry)}
         with warnings.catch_warnings():  # the heartbeat is used on purpose: no "experimental feature" warnings
             warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            if retry is not None:
+                callback = {"heartbeat_stale_trial_callback": retry(max_retry=self.max_retry)}
+            else:
+                callback = {"failed_trial_callback": optuna.storages.RetryFailedTrialCallback(max_retry=self.max_retry)}
             return optuna.storages.RDBStorage(
                 url, heartbeat_interval=self.interval, grace_period=self.grace_period, **callback
             )
