@@ -216,16 +216,16 @@ def needs_training(spec: RunSpec, csv_path: Path, runs_root: Path) -> bool:
 
     The checks that read the CSV, made by whoever owns it (the local run, or a cluster's driver).
     """
-    meta_path = runs_root / spec.name / "checkpoint.json"
-    if meta_path.exists():
+    has_checkpoint = (runs_root / spec.name / "checkpoint.json").exists()
+    if has_checkpoint:
         merge_run_rows(csv_path, runs_root / spec.name)
-        return json.loads(meta_path.read_text())["episode"] < spec.episodes
-    if spec.episodes in run_episodes(csv_path, spec):
-        return False  # finished where its checkpoints were (e.g. another machine): the CSV is the result
-    # Unfinished and its checkpoint is not here: it restarts, and its rows would mix two trainings.
-    dropped = drop_rows(csv_path, spec)
-    if dropped:
-        print(f"{spec.name}: no checkpoint in {runs_root / spec.name}; restarting it and replacing its {dropped} rows")
+    if done_episodes(spec, runs_root, csv_path) >= spec.episodes:
+        return False  # also where only the CSV's final row says so (finished on another machine)
+    if not has_checkpoint:
+        # Unfinished and its checkpoint is not here: it restarts, and its rows would mix two trainings.
+        dropped = drop_rows(csv_path, spec)
+        if dropped:
+            print(f"{spec.name}: no checkpoint in {runs_root / spec.name}; restarting it and replacing its {dropped} rows")
     return True
 
 

@@ -323,29 +323,31 @@ class TrialHeartbeat:
 
     A running trial writes a heartbeat every ``interval`` seconds. When a worker starts a trial,
     Optuna first marks every running trial whose last heartbeat is older than ``grace_period`` as
-    failed, and Optuna's retry callback (``RetryHeartbeatStaleTrialCallback``) enqueues it again with the same
-    hyperparameters (at most ``max_retry`` times), for the next free worker.
+    failed, and Optuna's retry callback (``RetryHeartbeatStaleTrialCallback``) enqueues it again
+    with the same hyperparameters (at most ``max_retry`` times), for the next free worker.
 
     Parameters
     ----------
     interval:
-        Seconds between heartbeats (> 0).
+        Whole seconds between heartbeats (> 0).
     grace_period:
-        Seconds without a heartbeat after which a running trial counts as dead (> ``interval``).
+        Whole seconds without a heartbeat after which a running trial counts as dead (> ``interval``).
     max_retry:
         How often a trial is retried (>= 0).
     """
 
-    interval: float = 60.0
-    grace_period: float = 180.0
+    interval: int = 60
+    grace_period: int = 180
     max_retry: int = 3
 
     def __post_init__(self) -> None:
-        if not self.interval > 0:
-            raise ValueError(f"the heartbeat interval must be > 0 seconds, got {self.interval}")
-        if not self.grace_period > self.interval:
+        # Whole seconds, as Optuna's RDBStorage declares them (and the command-line flags give).
+        if not (isinstance(self.interval, int) and self.interval > 0):
+            raise ValueError(f"the heartbeat interval must be a whole number of seconds > 0, got {self.interval!r}")
+        if not (isinstance(self.grace_period, int) and self.grace_period > self.interval):
             raise ValueError(
-                f"the grace period must be longer than the heartbeat interval ({self.interval} s), got {self.grace_period}"
+                f"the grace period must be a whole number of seconds > the heartbeat interval ({self.interval}), "
+                f"got {self.grace_period!r}"
             )
         if not (isinstance(self.max_retry, int) and self.max_retry >= 0):
             raise ValueError(f"max_retry must be an integer >= 0, got {self.max_retry!r}")

@@ -700,3 +700,23 @@ def test_decaying_noise_of_several_environments_shares_one_count_for_sb3_algorit
     noise()
     noise.reset([0])
     assert [n.episodes for n in noise.noises] == [1, 1]
+
+
+def test_heartbeat_flags() -> None:
+    from sb3_bnaf.train import split_arguments
+    from sb3_bnaf.zoo import TrialHeartbeat
+
+    own, rest = split_arguments(["--algo", "naf", "--heartbeat-interval", "5", "--grace-period", "20"], "prog")
+    assert own.heartbeat == TrialHeartbeat(5, 20, 3) and rest == ["--algo", "naf"]
+    assert split_arguments([], "prog")[0].heartbeat == TrialHeartbeat()  # on by default
+    assert split_arguments(["--heartbeat-interval", "0"], "prog")[0].heartbeat is None  # off
+    for bad in (
+        ["--heartbeat-interval", "-1"],
+        ["--heartbeat-interval", "10", "--grace-period", "5"],
+        ["--trial-retries", "-1"],
+    ):
+        with pytest.raises(SystemExit) as exit_info:
+            split_arguments(bad, "prog")
+        assert exit_info.value.code == 2
+    with pytest.raises(ValueError, match="whole number"):
+        TrialHeartbeat(1.5, 10)

@@ -64,7 +64,9 @@ class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
         m, when ``mean`` is not given.
     """
 
-    _counting = True  # class default: a noise pickled before this attribute existed counts its resets
+    #: Whether a reset counts an episode (False only inside learn_start); a class attribute, so that a
+    #: noise pickled before it existed counts too.
+    _counting = True
 
     def __init__(
         self,
@@ -99,7 +101,6 @@ class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
         self.final_factor = final_factor
         self.initial_noise = initial_noise
         self._schedule = DecaySchedule()
-        self._counting = True
         self.noise_prev = np.zeros_like(self._mu)
         super().__init__()
         self._restart()

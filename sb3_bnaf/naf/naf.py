@@ -293,7 +293,7 @@ class NAF(OffPolicyAlgorithm):
     def train(self, gradient_steps: int, batch_size: int = 128) -> None:
         # As TD3: the online network trains in training mode (batch norm, dropout in an extractor). The
         # default networks (a flattening extractor, an MLP of a plain activation) behave the same in
-        # both modes, and the switch costs tens of microseconds a step, so they skip it.
+        # both modes, so they skip the switch, which walks the modules twice a step (here and in the rollout).
         if self._mode_dependent:
             self.policy.set_training_mode(True)
         self._update_learning_rate(self.policy.optimizer)
@@ -319,7 +319,8 @@ class NAF(OffPolicyAlgorithm):
             with th.no_grad():
                 # Polyak averaging, theta' <- (1 - tau) theta' + tau theta, in one fused call.
                 th._foreach_lerp_(self._target_params, self._params, self.tau)
-            polyak_update(self._batch_norm_stats, self._batch_norm_stats_target, 1.0)
+            if self._batch_norm_stats:  # none in the default networks: no call on the hot path
+                polyak_update(self._batch_norm_stats, self._batch_norm_stats_target, 1.0)
             losses.append(loss.detach())
         self._n_updates += gradient_steps
         # Kept for the head statistics, which are only computed when the logs are written.
