@@ -69,3 +69,24 @@ sb3_bnaf/TargetProblem-v0:
   noise_std: 0.3
   noise_decay_episodes: 1000
   policy_kwargs: "dict(net_arch=[256, 128])"
+
+# gymnasium's Pendulum-v1 (not the paper's; the settings of bnaf.yml's entry), which is control-affine:
+# theta'' = 3 g / (2 l) sin(theta) + 3 / (m l^2) u = 15 sin(theta) + 3 u (g = 10, m = l = 1), stepped by
+# semi-implicit Euler with dt = 0.05, u in [-2, 2]. The reward -(theta^2 + 0.1 theta'^2 + 0.001 u^2) per
+# step is -(q + r u^2) dt with r = 0.001 / 0.05 = 0.02. The observation is (cos theta, sin theta, theta')
+# without the time, and u moves only theta': g = (0, 0, 3) in observation coordinates. So P = r dt
+# = 0.001 (RB-BNAF), and mu~ = 1/2 r^-1 g^T grad V = 75 dV/dtheta' (GB-BNAF).
+Pendulum-v1:
+  n_timesteps: 20000
+  policy: 'MlpPolicy'
+  learning_rate: !!float 1e-3
+  buffer_size: 200000
+  batch_size: 128
+  tau: 0.01
+  gamma: 0.98
+  learning_starts: 1000
+  train_freq: 1
+  gradient_steps: 1
+  noise_type: 'normal'
+  noise_std: 0.1
+  policy_kwargs: "dict(net_arch=[256, 128], control_cost=0.02, control_matrix=[[0.0], [0.0], [3.0]], dt_k=0.05, time_in_observation=False)"

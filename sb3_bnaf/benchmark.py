@@ -47,9 +47,13 @@ import numpy as np
 from rl_zoo3.utils import StoreDict
 
 from sb3_bnaf.common.evaluation import greedy_return
+from sb3_bnaf.common.plotting import save_figure
 
 PAPER_ENVS = ("sb3_bnaf/VanDerPol-v0", "sb3_bnaf/Pendulum-v0", "sb3_bnaf/DubinsCar-v0", "sb3_bnaf/TargetProblem-v0")
 PAPER_ALGOS = ("naf", "bnaf", "rb_bnaf", "gb_bnaf", "ddpg")
+#: The Zoo's algorithms a user would pick instead (issue #17): hyperparams/td3.yml and sac.yml.
+PEER_ALGOS = ("td3", "sac")
+BENCHMARK_ALGOS = (*PAPER_ALGOS, *PEER_ALGOS)
 CSV_FIELDS = ("algo", "env", "seed", "episode", "greedy_return")
 DEFAULT_CSV = Path("benchmarks/results/paper.csv")
 DEFAULT_RUNS = Path("benchmarks/runs")
@@ -76,10 +80,15 @@ class RunSpec:
     overrides: tuple[tuple[str, Any], ...] = ()
     #: Another hyperparameter file instead of ``hyperparams/<algo>.yml`` (as the Zoo's ``--conf-file``).
     config: str | None = None
+    #: Environment keywords (the Δt sweep's ``dt``); the episode stays the unit of the budget.
+    env_kwargs: tuple[tuple[str, Any], ...] = ()
 
     @property
     def name(self) -> str:
-        return f"{self.algo}/{self.env_id.replace('/', '-')}_seed{self.seed}"
+        kwargs = "".join(
+            f"_{key}{value:g}" if isinstance(value, float) else f"_{key}{value}" for key, value in self.env_kwargs
+        )
+        return f"{self.algo}/{self.env_id.replace('/', '-')}{kwargs}_seed{self.seed}"
 
 
 # ================================================================================== the CSV
@@ -164,7 +173,7 @@ def _build_model(spec: RunSpec, run_dir: Path) -> Any:
     from sb3_bnaf.zoo import ExperimentManager, episode_length, register
 
     register()
-    steps = spec.episodes * episode_length(gym.make(spec.env_id))
+    steps = spec.episodes * episode_length(gym.make(spec.env_id, **dict(spec.env_kwargs)))
     args = argparse.Namespace(algo=spec.algo, env=spec.env_id, seed=spec.seed, n_timesteps=steps, benchmark=True)
     manager = ExperimentManager(
         args,
@@ -175,6 +184,7 @@ def _build_model(spec: RunSpec, run_dir: Path) -> Any:
         eval_freq=-1,
         hyperparams=dict(spec.overrides) or None,
         config=spec.config,
+        env_kwargs=dict(spec.env_kwargs),
         seed=spec.seed,
         verbose=0,
         device="cpu",
@@ -280,7 +290,11 @@ def train_run(spec: RunSpec, run_dir: Path, report_row: Callable[[dict[str, Any]
     def evaluation(model: Any, episode: int) -> dict[str, Any]:
         """The CSV row of the model's greedy return after ``episode`` episodes."""
         return dict(
-            algo=spec.algo, env=spec.env_id, seed=spec.seed, episode=episode, greedy_return=greedy_return(model, spec.env_id)
+            algo=spec.algo,
+            env=spec.env_id,
+            seed=spec.seed,
+            episode=episode,
+            greedy_return=greedy_return(model, spec.env_id, **dict(spec.env_kwargs)),
         )
 
     episode = 0 if meta is None else meta["episode"]
@@ -569,7 +583,7 @@ def report(csv_path: Path = DEFAULT_CSV, out_dir: Path = DEFAULT_OUT_DIR) -> str
     rows, in_progress = furthest_runs(read_rows(csv_path))
     out_dir.mkdir(parents=True, exist_ok=True)
     finals = final_returns(rows)
-    colors = dict(naf="tab:gray", bnaf="tab:blue", rb_bnaf="tab:green", gb_bnaf="tab:red", ddpg="tab:orange")
+    colors = dict(ALGO_COLORS)
     lines = [
         "# The paper's experiment: greedy return at the last evaluated episode",
         "",
@@ -582,6 +596,9 @@ def report(csv_path: Path = DEFAULT_CSV, out_dir: Path = DEFAULT_OUT_DIR) -> str
         f"'late median' is the median over seeds of each seed's median over its last {LATE_EVALUATIONS} "
         "evaluations: the greedy return swings from one evaluation to the next, and it shows where a run has settled.",
         "",
+        "Why the gaps are what they are, in short: the README's 'What we know about the gap to J*'; every experiment "
+        "and its command: [TUNING.md](TUNING.md); the options beyond the paper: [OPTIONS.md](OPTIONS.md).",
+        "",
         "| problem | J* | algorithm | episode | seeds | median return | [min, max] | median gap | late median | authors |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
@@ -591,7 +608,7 @@ def report(csv_path: Path = DEFAULT_CSV, out_dir: Path = DEFAULT_OUT_DIR) -> str
         env_rows = [r for r in rows if r["env"] == env_id]
         if env_rows:
             fig, ax = plt.subplots(figsize=(7, 4.2))
-        for algo in PAPER_ALGOS:
+        for algo in BENCHMARK_ALGOS:
             algo_rows = [r for r in env_rows if r["algo"] == algo]
             if not algo_rows:
                 continue
@@ -606,30 +623,41 @@ def report(csv_path: Path = DEFAULT_CSV, out_dir: Path = DEFAULT_OUT_DIR) -> str
             ax.fill_between(xs, ys.min(axis=0), ys.max(axis=0), color=colors[algo], alpha=0.15, linewidth=0)
             last, values = finals[env_id, algo]
             median = float(np.median(values))
-            authors = AUTHORS_RESULTS[env_id][algo]
+            authors = AUTHORS_RESULTS[env_id].get(algo)
             lines.append(
                 f"| {env_id} | {optimum:.4f} | {algo} | {last} | {len(values)} | {median:.4f} | "
                 f"[{min(values):.4f}, {max(values):.4f}] | {optimum - median:.4f} | "
-                f"{late_median(algo_rows):.4f} | {authors:g} |"
+                f"{late_median(algo_rows):.4f} | {'–' if authors is None else f'{authors:g}'} |"
             )
         if env_rows:
             ax.axhline(optimum, color="black", linestyle="--", linewidth=1, label=f"J* = {optimum:.4f}")
             low = min(optimum - 1.0, np.percentile([r["greedy_return"] for r in env_rows], 5))
             ax.set_ylim(low, optimum + 0.1 * (optimum - low) + 1e-3)
-            ax.set_xlabel("episode")
-            ax.set_ylabel("greedy return")
-            ax.set_title(f"{env_id}: median and min-max over seeds")
-            ax.legend(fontsize=8, loc="lower right")
-            ax.grid(alpha=0.3)
-            fig.tight_layout()
-            fig.savefig(out_dir / f"{env_id.split('/')[-1]}.png", dpi=110)
-            plt.close(fig)
+            save_figure(
+                fig,
+                ax,
+                out_dir / f"{env_id.split('/')[-1]}.png",
+                xlabel="episode",
+                ylabel="greedy return",
+                title=f"{env_id}: median and min-max over seeds",
+                loc="lower right",
+            )
         summary.extend(target_lines(env_id, optimum, finals))
     text = "\n".join(lines + summary) + "\n"
     (out_dir / "RESULTS.md").write_text(text)
     return text
 
 
+#: One colour per algorithm in every figure.
+ALGO_COLORS = dict(
+    naf="tab:gray",
+    bnaf="tab:blue",
+    rb_bnaf="tab:green",
+    gb_bnaf="tab:red",
+    ddpg="tab:orange",
+    td3="tab:purple",
+    sac="tab:brown",
+)
 #: The issue's goals: the best BNAF variant's median final return within these of J*.
 TARGET_GAPS = {
     "sb3_bnaf/VanDerPol-v0": 0.05,
@@ -746,7 +774,13 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument(
         "--torch-compile",
         action="store_true",
-        help="train NAF, BNAF and RB-BNAF with torch_compile=True (DDPG and GB-BNAF are unchanged)",
+        help="train NAF, BNAF and RB-BNAF with torch_compile=True (GB-BNAF and the Zoo's DDPG, TD3, SAC are unchanged)",
+    )
+    parser.add_argument(
+        "--dt",
+        default=None,
+        help="a Δt sweep: the environments' dt keyword, comma-separated (e.g. 0.2,0.05); each Δt's rows go to "
+        "<csv stem>_dt<Δt>.csv; episodes stay the unit of the budget (and of the noise decay)",
     )
     parser.add_argument("--csv", type=Path, default=DEFAULT_CSV)
     parser.add_argument("--runs-dir", type=Path, default=DEFAULT_RUNS)
@@ -772,16 +806,26 @@ def main(argv: list[str] | None = None) -> None:
         return
     algos, envs = args.algos.split(","), args.envs.split(",")
     for algo in algos:
-        if algo not in PAPER_ALGOS:
-            parser.error(f"--algos: unknown algorithm {algo!r}; choose from {', '.join(PAPER_ALGOS)}")
+        if algo not in BENCHMARK_ALGOS:
+            parser.error(f"--algos: unknown algorithm {algo!r}; choose from {', '.join(BENCHMARK_ALGOS)}")
     for env_id in envs:
         if env_id not in PAPER_ENVS:
             parser.error(f"--envs: unknown environment {env_id!r}; choose from {', '.join(PAPER_ENVS)}")
     if args.workers < 1 or args.episodes < 1 or args.eval_every < 1:
         parser.error("--workers, --episodes and --eval-every must be >= 1")
-    another_experiment = args.hyperparams or args.conf_file
+    dts: list[float | None] = [None]
+    if args.dt is not None:
+        try:
+            dts = [float(value) for value in args.dt.split(",")]
+        except ValueError:
+            parser.error(f"--dt: comma-separated numbers expected, got {args.dt!r}")
+        if not all(0 < dt <= 1 for dt in dts):
+            parser.error(f"--dt: each step must be in (0, 1], got {args.dt}")
+    another_experiment = args.hyperparams or args.conf_file or args.dt
     if another_experiment and (is_paper_csv or args.runs_dir.resolve() == DEFAULT_RUNS.resolve()):
-        parser.error("--hyperparams and --conf-file runs are another experiment: give them their own --csv and --runs-dir")
+        parser.error(
+            "--hyperparams, --conf-file and --dt runs are another experiment: give them their own --csv and --runs-dir"
+        )
     if another_experiment and args.out_dir.resolve() == DEFAULT_OUT_DIR.resolve():
         parser.error(f"--out-dir: {DEFAULT_OUT_DIR} holds the paper's report; give another experiment its own")
     if args.conf_file is not None:
@@ -791,20 +835,31 @@ def main(argv: list[str] | None = None) -> None:
     # Seed-major order: a partial benchmark has every (algorithm, problem) pair at the lower seeds.
     def overrides(algo: str) -> tuple[tuple[str, Any], ...]:
         # GB-BNAF trains with the eager loss whatever the flag says (it warns): the flag is not passed.
-        compile_flag = {"torch_compile": True} if args.torch_compile and algo not in ("ddpg", "gb_bnaf") else {}
+        compile_flag = {"torch_compile": True} if args.torch_compile and algo in ("naf", "bnaf", "rb_bnaf") else {}
         return tuple(sorted({**args.hyperparams, **compile_flag}.items()))
 
-    specs = [
-        RunSpec(a, e, s, args.episodes, args.eval_every, overrides(a), args.conf_file)
-        for s in seeds
-        for e in envs
-        for a in algos
-    ]
-    if args.scheduler is not None:
-        run_on_cluster(specs, args.scheduler, args.csv, args.runs_dir)
-    else:
-        run_all(specs, args.workers, args.csv, args.runs_dir)
-    print(report(args.csv, args.out_dir))
+    for dt in dts:
+        env_kwargs = () if dt is None else (("dt", dt),)
+        csv_path = args.csv if dt is None else dt_csv(args.csv, dt)
+        specs = [
+            RunSpec(a, e, s, args.episodes, args.eval_every, overrides(a), args.conf_file, env_kwargs)
+            for s in seeds
+            for e in envs
+            for a in algos
+        ]
+        if args.scheduler is not None:
+            run_on_cluster(specs, args.scheduler, csv_path, args.runs_dir)
+        else:
+            run_all(specs, args.workers, csv_path, args.runs_dir)
+        if dt is None:
+            print(report(csv_path, args.out_dir))
+    if args.dt is not None:
+        print(f"Δt sweep rows in {', '.join(str(dt_csv(args.csv, dt)) for dt in dts)}; report: python -m sb3_bnaf.dt_sweep")
+
+
+def dt_csv(csv_path: Path, dt: float) -> Path:
+    """The CSV of a Δt sweep's runs at step ``dt``: ``<stem>_dt<dt>.csv`` beside ``csv_path``."""
+    return csv_path.with_name(f"{csv_path.stem}_dt{dt:g}{csv_path.suffix}")
 
 
 if __name__ == "__main__":

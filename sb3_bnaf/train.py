@@ -10,6 +10,10 @@ evaluation logs (see :mod:`sb3_bnaf.zoo` and ``docs/ZOO.md``). Flags added to th
     With ``-optimize``: a trial's value (and each report to the pruner) is the mean greedy return
     of its last K evaluations (of ``--n-evaluations``), not the last one alone (default 1, the
     Zoo's objective).
+``--search-options``
+    With ``-optimize``: the samplers also search the options beyond the paper (``n_steps`` in
+    {1, 3, 5}, ``n_value_networks`` in {1, 2}, ``centre_penalty`` in {0, 1e-3, 1e-2} for the bounded
+    family, ``hjb_weight`` in {0, 0.1, 1} where the environment has a problem); off by default.
 ``--heartbeat-interval S``, ``--grace-period S``, ``--trial-retries N``
     With ``-optimize`` and an RDB ``--storage`` (SQLite, PostgreSQL, ...): Optuna's heartbeat,
     on by default (60 s, 180 s, 3 retries). A trial whose worker died (no heartbeat for the grace
@@ -35,6 +39,8 @@ __all__ = ["main", "patched_argv", "split_arguments"]
 _OWN_HELP = """sb3_bnaf's additions to the Zoo's arguments below:
   --objective-window K  with -optimize: a trial's value is the mean greedy return of its last K
                         evaluations (1 <= K <= --n-evaluations; default 1, the Zoo's last evaluation)
+  --search-options      with -optimize: also search the options beyond the paper (n_steps,
+                        n_value_networks, centre_penalty, hjb_weight; docs/ZOO.md)
   --heartbeat-interval S, --grace-period S, --trial-retries N
                         with -optimize and an RDB --storage: trials write a heartbeat every S seconds
                         (default 60; 0: off); a running trial without one for the grace period (default
@@ -68,6 +74,7 @@ def split_arguments(argv: Sequence[str], prog: str) -> tuple[argparse.Namespace,
     # No abbreviations: a prefix of one of the Zoo's flags must reach the Zoo's parser untouched.
     parser = argparse.ArgumentParser(prog=prog, add_help=False, allow_abbrev=False)
     parser.add_argument("--objective-window", type=int, default=1, metavar="K")
+    parser.add_argument("--search-options", action="store_true")
     parser.add_argument("--heartbeat-interval", type=int, default=TrialHeartbeat.interval, metavar="S")
     parser.add_argument("--grace-period", type=int, default=TrialHeartbeat.grace_period, metavar="S")
     parser.add_argument("--trial-retries", type=int, default=TrialHeartbeat.max_retry, metavar="N")
@@ -113,7 +120,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "python -m sb3_bnaf.trai
     if any(arg == "-h" or (arg.startswith("--he") and "--help".startswith(arg)) for arg in zoo_argv):
         print(_OWN_HELP)
     register()  # before the Zoo's parser reads ALGOS for its --algo choices
-    with patched_experiment_manager(own.objective_window, own.heartbeat), patched_argv(prog, zoo_argv):
+    with patched_experiment_manager(own.objective_window, own.heartbeat, own.search_options), patched_argv(prog, zoo_argv):
         rl_zoo3.train.train()
     return 0
 

@@ -7,7 +7,7 @@ parsing included, accept them. :class:`ExperimentManager` extends the Zoo's expe
 with what the paper's setting needs and the Zoo lacks:
 
 * the project's hyperparameter files (``hyperparams/<algo>.yml``, shipped inside the package) for
-  the four algorithms and for ``ddpg`` on the problems they cover, the Zoo's own files elsewhere;
+  the four algorithms and for ``ddpg``, ``td3`` and ``sac`` on the problems they cover, the Zoo's own files elsewhere;
 * the authors' exploration noise, ``noise_type: decaying-ornstein-uhlenbeck``
   (:class:`~sb3_bnaf.common.noise.DecayingOrnsteinUhlenbeckNoise`);
 * the optimality gap: on the problems with a stored optimal value J*
@@ -71,6 +71,8 @@ __all__ = [
     "sample_bnaf_params",
     "sample_gb_bnaf_params",
     "sample_naf_params",
+    "set_search_options",
+    "set_tuning_budget",
     "trial_entry",
 ]
 
@@ -81,8 +83,9 @@ ALGO_CLASSES: dict[str, type] = {
     "rb_bnaf": sb3_bnaf.RBBNAF,
     "gb_bnaf": sb3_bnaf.GBBNAF,
 }
-#: The algorithms that read the project's hyperparameter files by default (DDPG is the paper's baseline).
-PROJECT_ALGOS: tuple[str, ...] = (*ALGO_CLASSES, "ddpg")
+#: The algorithms that read the project's hyperparameter files by default (DDPG is the paper's baseline;
+#: TD3 and SAC are the peers of issue #17), on the environments those files list.
+PROJECT_ALGOS: tuple[str, ...] = (*ALGO_CLASSES, "ddpg", "td3", "sac")
 #: The extra ``noise_type`` understood in hyperparameter files.
 DECAYING_OU = "decaying-ornstein-uhlenbeck"
 #: Hyperparameter keys of the decaying noise besides ``noise_type`` and ``noise_std``.
@@ -90,6 +93,10 @@ _DECAY_KEYS = ("noise_decay_episodes", "noise_decay_fraction", "noise_theta", "n
 #: Training budget in episodes assumed by the samplers when no experiment manager told them (the authors' runs).
 _DEFAULT_BUDGET_EPISODES = 1000
 _tuning_budget_episodes: int | None = None
+#: Whether the samplers also search the options beyond the paper (issue #17), and whether the
+#: environment has a problem (the HJB term needs one); set by the experiment manager of a study.
+_search_options: bool = False
+_search_hjb: bool = False
 
 
 # ============================================================================ hyperparameter files
@@ -116,7 +123,7 @@ def default_config(algo: str, env_id: str) -> str | None:
     """The hyperparameter file the Zoo should read for ``algo`` on ``env_id`` without ``--conf-file``.
 
     The four algorithms always read the project's file (so a missing environment is reported
-    against it); ``ddpg`` reads it when it has an entry for ``env_id`` and the Zoo's own file
+    against it); ``ddpg``, ``td3`` and ``sac`` read it when it has an entry for ``env_id`` and the Zoo's own file
     otherwise. None means the Zoo's default (``rl_zoo3/hyperparams/<algo>.yml``).
     """
     if algo not in PROJECT_ALGOS:
@@ -393,7 +400,7 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
     It takes exactly the Zoo's arguments (``rl_zoo3.train`` builds it). Differences:
 
     * without ``config`` (``--conf-file``), ``naf``, ``bnaf``, ``rb_bnaf``, ``gb_bnaf`` and, for
-      the environments it lists, ``ddpg`` read the project's ``hyperparams/<algo>.yml``;
+      the environments it lists, ``ddpg``, ``td3``, ``sac`` read the project's ``hyperparams/<algo>.yml``;
     * ``noise_type: decaying-ornstein-uhlenbeck`` with ``noise_std`` (σ), ``noise_decay_episodes``
       (default 1000) or ``noise_decay_fraction`` (of the run's episodes; takes precedence), and optionally
       ``noise_theta`` (0.15) and ``noise_final_factor`` (0.01);
@@ -411,6 +418,9 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
     :param objective_window: Evaluations a trial's value averages (keyword only; 1, the Zoo's
         objective, by default; at most ``n_evaluations``).
     :param heartbeat: The heartbeat of trials in an RDB storage (keyword only; None: none).
+    :param search_options: Whether a study also searches the options beyond the paper (keyword only;
+        ``n_steps``, ``n_value_networks``, ``centre_penalty``, and ``hjb_weight`` where the environment
+        has a problem; default False, the paper's settings only).
     """
 
     def __init__(
@@ -421,6 +431,7 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
         *positional: Any,
         objective_window: int = 1,
         heartbeat: TrialHeartbeat | None = TrialHeartbeat(),
+        search_options: bool = False,
         **kwargs: Any,
     ) -> None:
         # The Zoo passes ``config`` by keyword; fill it in before the Zoo resolves its default.
@@ -437,6 +448,7 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
             )
         self.optimal_value: float | None = None
         self.heartbeat = heartbeat
+        self.search_options = search_options
 
     # ---------------------------------------------------------------------- hyperparameters
     def read_hyperparameters(self) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -503,6 +515,8 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
         all see the same one).
         """
         check_objective_window(self.objective_window, self.n_evaluations)
+        has_problem = hasattr(gym.make(self.env_name.gym_id, **self.env_kwargs).unwrapped, "problem")
+        set_search_options(self.search_options, has_problem)
         with contextlib.ExitStack() as stack:
             if self.storage is not None and not self.storage.endswith(".log"):
                 initialise_rdb_storage(self.storage)
@@ -564,6 +578,29 @@ def set_tuning_budget(episodes: int | None) -> None:
     _tuning_budget_episodes = None if episodes is None else int(episodes)
 
 
+def set_search_options(enabled: bool, has_problem: bool = True) -> None:
+    """Whether the samplers also search the options beyond the paper (off: the paper's settings only).
+
+    :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty`` and ``hjb_weight``.
+    :param has_problem: whether the environment exposes its problem (``hjb_weight`` is searched only then).
+    """
+    global _search_options, _search_hjb
+    _search_options, _search_hjb = bool(enabled), bool(enabled and has_problem)
+
+
+def _suggest_options(trial: optuna.Trial, params: dict[str, Any], free_centre: bool) -> None:
+    """The options beyond the paper, added to ``params`` when the study searches them (:func:`set_search_options`)."""
+    if not _search_options:
+        return
+    params["n_steps"] = trial.suggest_categorical("n_steps", [1, 3, 5])
+    params["n_value_networks"] = trial.suggest_categorical("n_value_networks", [1, 2])
+    # The penalty acts on a centre that may leave U, and GB-BNAF's only with the loss through grad_x V.
+    if free_centre and params.get("create_graph", True):
+        params["centre_penalty"] = trial.suggest_categorical("centre_penalty", [0.0, 1e-3, 1e-2])
+    if _search_hjb:
+        params["hjb_weight"] = trial.suggest_categorical("hjb_weight", [0.0, 0.1, 1.0])
+
+
 def _suggest_common(trial: optuna.Trial) -> dict[str, Any]:
     """The parameters every algorithm of the family shares (the raw values Optuna stores)."""
     return {
@@ -587,7 +624,7 @@ def convert_naf_params(params: dict[str, Any]) -> dict[str, Any]:
     params = dict(params)
     width, depth = int(params.pop("net_width")), int(params.pop("net_depth"))
     policy_kwargs: dict[str, Any] = {"net_arch": [max(8, width >> layer) for layer in range(depth)]}
-    for key in ("squash", "create_graph"):
+    for key in ("squash", "create_graph", "n_value_networks"):
         if key in params:
             policy_kwargs[key] = params.pop(key)
     hyperparams = {
@@ -627,13 +664,16 @@ def sample_naf_params(trial: optuna.Trial, n_actions: int, n_envs: int, addition
     :param additional_args: The Zoo's extra arguments (unused).
     :return: Keyword arguments for the algorithm's constructor.
     """
-    return _to_model_kwargs(convert_naf_params(_suggest_common(trial)), n_actions)
+    params = _suggest_common(trial)
+    _suggest_options(trial, params, free_centre=False)
+    return _to_model_kwargs(convert_naf_params(params), n_actions)
 
 
 def sample_bnaf_params(trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict) -> dict[str, Any]:
     """Sampler for BNAF and RB-BNAF: :func:`sample_naf_params` plus the squashing ("tanh" or "clip")."""
     params = _suggest_common(trial)
     params["squash"] = trial.suggest_categorical("squash", ["tanh", "clip"])
+    _suggest_options(trial, params, free_centre=True)
     return _to_model_kwargs(convert_naf_params(params), n_actions)
 
 
@@ -642,6 +682,7 @@ def sample_gb_bnaf_params(trial: optuna.Trial, n_actions: int, n_envs: int, addi
     params = _suggest_common(trial)
     params["squash"] = trial.suggest_categorical("squash", ["tanh", "clip"])
     params["create_graph"] = trial.suggest_categorical("create_graph", [False, True])
+    _suggest_options(trial, params, free_centre=True)
     return _to_model_kwargs(convert_naf_params(params), n_actions)
 
 
@@ -714,18 +755,21 @@ def register() -> None:
 
 @contextlib.contextmanager
 def patched_experiment_manager(
-    objective_window: int = 1, heartbeat: TrialHeartbeat | None = TrialHeartbeat()
+    objective_window: int = 1, heartbeat: TrialHeartbeat | None = TrialHeartbeat(), search_options: bool = False
 ) -> Iterator[None]:
     """Within the block, ``rl_zoo3.train`` builds this module's :class:`ExperimentManager`.
 
     :param objective_window: Passed on to it (see :class:`ExperimentManager`).
     :param heartbeat: Passed on to it (see :class:`ExperimentManager`).
+    :param search_options: Passed on to it (see :class:`ExperimentManager`).
     """
     import rl_zoo3.train
 
     register()
     original = rl_zoo3.train.ExperimentManager
-    manager = functools.partial(ExperimentManager, objective_window=objective_window, heartbeat=heartbeat)
+    manager = functools.partial(
+        ExperimentManager, objective_window=objective_window, heartbeat=heartbeat, search_options=search_options
+    )
     rl_zoo3.train.ExperimentManager = manager  # type: ignore[misc]
     try:
         yield

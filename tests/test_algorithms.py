@@ -84,22 +84,22 @@ def test_rb_and_gb_need_the_model_or_explicit_kwargs():
     with pytest.raises(ValueError, match="control_cost"):
         RBBNAF("MlpPolicy", "Pendulum-v1")
     with pytest.raises(ValueError, match="control_matrix"):
-        GBBNAF("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(control_cost=0.1, dt=0.05))
+        GBBNAF("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(control_cost=0.1, dt_k=0.05))
     # Gymnasium's Pendulum-v1 has no time in its observation (cos, sin, thetadot).
     model = GBBNAF(
         "MlpPolicy",
         "Pendulum-v1",
-        policy_kwargs=dict(control_cost=0.001, control_matrix=[[0.0], [0.0], [1.0]], dt=0.05, time_in_observation=False),
+        policy_kwargs=dict(control_cost=0.001, control_matrix=[[0.0], [0.0], [1.0]], dt_k=0.05, time_in_observation=False),
     )
     model.learn(200)
-    model = RBBNAF("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(control_cost=0.001, dt=0.05))
+    model = RBBNAF("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(control_cost=0.001, dt_k=0.05))
     model.learn(200)
 
 
 def test_rb_reads_r_and_dt_from_the_environment():
     model = RBBNAF("MlpPolicy", "sb3_bnaf/DubinsCar-v0", policy_kwargs=SMALL)
     env = model.get_env()
-    assert model.policy.dt == pytest.approx(2 * np.pi / 63)
+    assert model.policy.dt_k == pytest.approx(2 * np.pi / 63)
     assert model.policy.problem is env.get_attr("problem")[0]
     obs = th.zeros(1, 4)
     precision = model.policy.parts(obs).precision
@@ -239,7 +239,7 @@ def test_user_problem_in_subprocesses():
     env = SubprocVecEnv([lambda: ControlProblemEnv(problem)] * 2)
     model = small_model(RBBNAF, env, learning_starts=32)
     model.learn(80)
-    assert model.policy.problem.name == "Double integrator" and model.policy.dt == pytest.approx(0.1)
+    assert model.policy.problem.name == "Double integrator" and model.policy.dt_k == pytest.approx(0.1)
     env.close()
 
 

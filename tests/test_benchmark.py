@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import importlib.util
+import json
 import shutil
 from pathlib import Path
 
@@ -427,3 +428,26 @@ def test_scheduler_without_distributed_names_the_extra(tmp_path, monkeypatch):
                 str(tmp_path / "runs"),
             ]
         )
+
+
+def test_dt_sweep_of_two_steps(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """--dt runs each step's runs into its own CSV, with the episode as the unit of the budget; the report reads them."""
+    from sb3_bnaf import dt_sweep
+    from sb3_bnaf.benchmark import main
+
+    csv_path, runs = tmp_path / "sweep.csv", tmp_path / "runs"
+    args = ["--algos", "rb_bnaf", "--envs", "sb3_bnaf/Pendulum-v0", "--seeds", "0", "--episodes", "2", "--eval-every", "2"]
+    main([*args, "--workers", "1", "--dt", "0.2,0.1", "--csv", str(csv_path), "--runs-dir", str(runs)])
+    for dt, steps in ((0.2, 25), (0.1, 50)):  # T = 5: 25 and 50 steps per episode
+        rows = read_rows(tmp_path / f"sweep_dt{dt:g}.csv")
+        assert [r["episode"] for r in rows] == [0, 2]
+        meta = json.loads((runs / f"rb_bnaf/sb3_bnaf-Pendulum-v0_dt{dt:g}_seed0/checkpoint.json").read_text())
+        assert meta["num_timesteps"] == 2 * steps
+    assert not csv_path.exists()  # each step's rows are in its own file
+    monkeypatch.setattr(dt_sweep, "optimum", lambda env_id, dt: (-0.03, "test"))
+    out = tmp_path / "DT_SWEEP.md"
+    dt_sweep.main(["--csv", str(csv_path), "--dts", "0.2,0.1", "--out", str(out), "--paper-csv", str(tmp_path / "none.csv")])
+    text = out.read_text()
+    assert "| sb3_bnaf/Pendulum-v0 | 0.2 | -0.0300 | test | rb_bnaf | 2 | 1 |" in text
+    assert "| sb3_bnaf/Pendulum-v0 | 0.1 | -0.0300 | test | rb_bnaf | 2 | 1 |" in text
+    assert (tmp_path / "dt_sweep_Pendulum-v0.png").stat().st_size > 10_000

@@ -49,9 +49,9 @@ class PlainQ(nn.Module):
                 lower[:, a, b] = th.exp(raw[:, j]) if a == b else raw[:, j]
             precision = th.einsum("bij,bkj->bik", lower, lower)
         else:
-            precision = th.as_tensor(policy.problem.r(obs[:, 0], obs[:, 1:].double()), dtype=th.float32) * policy.dt
+            precision = th.as_tensor(policy.problem.r(obs[:, 0], obs[:, 1:].double()), dtype=th.float32) * policy.dt_k
         raw_centre = self.nets[1](obs)
-        if policy.bounded:
+        if policy.free_centre:
             centre, greedy = raw_centre, tanh_box(raw_centre, self.low, self.high)
         else:
             centre = greedy = tanh_box(raw_centre, self.low, self.high)
@@ -171,6 +171,9 @@ def test_torch_func_gradients_are_those_of_backward(algo):
     )
     th.testing.assert_close(func_loss, loss.detach(), rtol=1e-6, atol=0)
     for a, b in zip(func_parts, parts):
+        if b is None:  # extra_values, with one value network
+            assert a is None
+            continue
         th.testing.assert_close(a, b.detach(), rtol=1e-6, atol=0)
     assert len(gradients) == len(model._params) == 6  # the stacked weights and biases of the three layers
     for gradient, parameter in zip(gradients, model._params):

@@ -81,12 +81,12 @@ def test_q_matches_closed_form(m, policy_class, squash):
 
 
 @pytest.mark.parametrize("m", [1, 2])
-@pytest.mark.parametrize("bounded", [False, True])
-def test_same_q_in_real_and_scaled_units(m, bounded):
+@pytest.mark.parametrize("free_centre", [False, True])
+def test_same_q_in_real_and_scaled_units(m, free_centre):
     """P_a = S P S and mu~_a = S^-1 (mu~ - c) give the same Q as a function of u = c + S a."""
     th.manual_seed(1)
     low, high = th.tensor([-0.5, -2.0][:m]), th.tensor([1.0, 3.0][:m])
-    head = QuadraticHead(low.numpy(), high.numpy(), bounded=bounded, squash="tanh")
+    head = QuadraticHead(low.numpy(), high.numpy(), free_centre=free_centre, squash="tanh")
     raw = th.randn(32, m) * 3
     centre, greedy = head.centre_and_greedy(raw)
     lower = th.tril(th.randn(32, m, m))
@@ -106,7 +106,7 @@ def test_max_and_argmax_with_clip_and_diagonal_precision():
     """(20): with the exact minimiser (clip, diagonal P), max_u Q = V at u = mu, and Q <= V on U."""
     th.manual_seed(2)
     # RB-BNAF on the target problem: P = r dt = 0.001 dt I is diagonal, m = 2.
-    policy = make_policy(RBBNAFPolicy, [-1, -1], [1, 1], obs_dim=7, squash="clip", problem=TARGET_PROBLEM, dt=0.1)
+    policy = make_policy(RBBNAFPolicy, [-1, -1], [1, 1], obs_dim=7, squash="clip", problem=TARGET_PROBLEM, dt_k=0.1)
     # Push the centre far outside U so that the bound is active.
     with th.no_grad():
         policy.q_net.mlp.biases[-1][1].mul_(0).add_(3.0)
@@ -131,7 +131,7 @@ def test_max_and_argmax_with_clip_and_diagonal_precision():
 
 def test_tanh_squash_is_not_the_exact_maximiser():
     """NOTES: with tanh, mu is not the exact argmax of Q(s, .) over U when the centre is inside U."""
-    head = QuadraticHead(np.array([-1.0]), np.array([1.0]), bounded=True, squash="tanh")
+    head = QuadraticHead(np.array([-1.0]), np.array([1.0]), free_centre=True, squash="tanh")
     centre, greedy = head.centre_and_greedy(th.tensor([[0.5]]))
     parts = QuadraticParts(th.zeros(1), centre, greedy, th.ones(1, 1, 1))
     # The maximiser of the quadratic is the centre 0.5, but the greedy action is tanh(0.5) = 0.46.
@@ -141,7 +141,7 @@ def test_tanh_squash_is_not_the_exact_maximiser():
 @pytest.mark.parametrize("problem", [VAN_DER_POL, DUBINS_CAR, TARGET_PROBLEM])
 def test_rb_curvature_is_minus_two_r_dt(problem):
     dt = 0.1
-    policy = make_policy(RBBNAFPolicy, problem.low, problem.high, obs_dim=problem.n + 1, problem=problem, dt=dt)
+    policy = make_policy(RBBNAFPolicy, problem.low, problem.high, obs_dim=problem.n + 1, problem=problem, dt_k=dt)
     obs = th.randn(4, problem.n + 1)
     for i in range(4):
         u = th.as_tensor((problem.low + problem.high) / 2, dtype=th.float32)
@@ -155,7 +155,7 @@ def test_rb_curvature_is_minus_two_r_dt(problem):
 def test_gb_centre_is_half_r_inverse_g_transpose_grad_v(problem):
     """mu~ = 1/2 r^-1 g^T grad_x V, with grad_x V by central finite differences of the V network."""
     th.manual_seed(3)
-    policy = make_policy(GBBNAFPolicy, problem.low, problem.high, obs_dim=problem.n + 1, problem=problem, dt=0.1)
+    policy = make_policy(GBBNAFPolicy, problem.low, problem.high, obs_dim=problem.n + 1, problem=problem, dt_k=0.1)
     policy.q_net.double()
     obs = th.randn(5, problem.n + 1, dtype=th.float64)
     centre = policy.parts(obs).centre.detach().numpy()
@@ -180,7 +180,7 @@ def test_gb_create_graph_lets_the_loss_flow_through_the_gradient():
     grads = {}
     for create_graph in (False, True):
         th.manual_seed(4)
-        policy = make_policy(GBBNAFPolicy, problem.low, problem.high, problem=problem, dt=0.1, create_graph=create_graph)
+        policy = make_policy(GBBNAFPolicy, problem.low, problem.high, problem=problem, dt_k=0.1, create_graph=create_graph)
         obs, u = th.randn(8, 3), th.rand(8, 1) * 2 - 1
         parts = policy.q_net(obs)
         assert parts.centre.requires_grad == create_graph
@@ -202,15 +202,15 @@ def test_unknown_squash_and_missing_model_are_errors():
     with pytest.raises(ValueError, match="squash"):
         make_policy(BNAFPolicy, [-1], [1], squash="sigmoid")
     with pytest.raises(ValueError, match="control_cost"):
-        make_policy(RBBNAFPolicy, [-1], [1], dt=0.1)
+        make_policy(RBBNAFPolicy, [-1], [1], dt_k=0.1)
     with pytest.raises(ValueError, match="dt"):
         make_policy(RBBNAFPolicy, [-1], [1], control_cost=0.05)
     with pytest.raises(ValueError, match="control_matrix"):
-        make_policy(GBBNAFPolicy, [-1], [1], control_cost=0.05, dt=0.1)
+        make_policy(GBBNAFPolicy, [-1], [1], control_cost=0.05, dt_k=0.1)
     with pytest.raises(ValueError, match="positive-definite"):
-        make_policy(RBBNAFPolicy, [-1], [1], control_cost=-1.0, dt=0.1)
+        make_policy(RBBNAFPolicy, [-1], [1], control_cost=-1.0, dt_k=0.1)
     # Given explicitly, r and g make RB and GB work without a problem.
-    policy = make_policy(GBBNAFPolicy, [-1], [1], control_cost=0.05, control_matrix=[[0.0], [1.0]], dt=0.1)
+    policy = make_policy(GBBNAFPolicy, [-1], [1], control_cost=0.05, control_matrix=[[0.0], [1.0]], dt_k=0.1)
     assert policy.greedy_actions(th.randn(2, 3)).shape == (2, 1)
 
 
@@ -219,7 +219,7 @@ def test_advantage_does_not_cancel_in_float32_with_the_centre_far_outside_u(m):
     """mu~ a thousand half-ranges outside U = [-1, 1]^m, P = r dt as on the target problem (r = 0.001)."""
     rng = np.random.default_rng(0)
     batch = 64
-    head = QuadraticHead(-np.ones(m), np.ones(m), bounded=True, squash="clip")
+    head = QuadraticHead(-np.ones(m), np.ones(m), free_centre=True, squash="clip")
     centre = rng.choice([-1.0, 1.0], size=(batch, m)) * rng.uniform(900, 1100, size=(batch, m))
     greedy = np.clip(centre, -1, 1)
     actions = rng.uniform(-1, 1, size=(batch, m))
@@ -246,7 +246,7 @@ def test_advantage_does_not_cancel_in_float32_with_the_centre_far_outside_u(m):
 
 def test_second_difference_of_q_along_u_is_minus_two_p_in_float32():
     """Q is quadratic in u with curvature -2 P (RB/GB-BNAF: -2 r dt = -2e-4 on the target problem)."""
-    head = QuadraticHead(np.array([-1.0]), np.array([1.0]), bounded=True, squash="clip")
+    head = QuadraticHead(np.array([-1.0]), np.array([1.0]), free_centre=True, squash="clip")
     centre = th.full((32, 1), 1500.0)
     parts = QuadraticParts(th.zeros(32), centre, head.squash(centre), th.full((32, 1, 1), 1e-4))
     u = th.linspace(-0.45, 0.45, 32).unsqueeze(-1)
@@ -255,3 +255,30 @@ def test_second_difference_of_q_along_u_is_minus_two_p_in_float32():
     second = (q[0] - 2 * q[1] + q[2]) / h**2
     # The paper's form in float32 rounds terms of |mu~|^2 P = 225: errors of ~1e-5, 20 % of the signal.
     np.testing.assert_allclose(second.numpy(), -2e-4, rtol=1e-2)
+
+
+def test_models_saved_before_the_control_terms_rename_still_load():
+    """Their state dicts hold r and g under ``...source.model.``; the sources read them as ``...source.terms.``."""
+    from sb3_bnaf import GBBNAF
+
+    model = GBBNAF(
+        "MlpPolicy", "Pendulum-v1", policy_kwargs=dict(control_cost=0.02, control_matrix=[[0.0], [0.0], [3.0]], dt_k=0.05)
+    )
+    state = model.policy.state_dict()
+    renamed = {key.replace(".terms.", ".model."): value for key, value in state.items()}
+    assert any(".model.g_constant" in key for key in renamed)
+    fresh = GBBNAF(
+        "MlpPolicy", "Pendulum-v1", policy_kwargs=dict(control_cost=0.02, control_matrix=[[0.0], [0.0], [9.0]], dt_k=0.05)
+    )
+    fresh.policy.load_state_dict(renamed)  # strict: every old key found its new place
+    assert fresh.q_net.centre_source.terms.g_constant[2, 0].item() == 3.0
+
+
+def test_the_former_name_dt_of_dt_k_still_works_with_a_warning():
+    from sb3_bnaf import RBBNAF
+
+    with pytest.warns(FutureWarning, match="now called 'dt_k'"):
+        model = RBBNAF("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(control_cost=0.02, dt=0.05))
+    assert model.policy.dt_k == 0.05 and "dt" not in model.policy._get_constructor_parameters()
+    with pytest.raises(ValueError, match="former name of dt_k"):
+        RBBNAF("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(control_cost=0.02, dt=0.05, dt_k=0.1))

@@ -18,22 +18,12 @@ from __future__ import annotations
 import gymnasium as gym
 import pytest
 import torch as th
+from theorem3 import THEOREM3
 
 import sb3_bnaf  # noqa: F401  (registers the environments)
-from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF, ControlAffineProblem, DecayingOrnsteinUhlenbeckNoise, register_problem
+from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF, DecayingOrnsteinUhlenbeckNoise, register_problem
 from sb3_bnaf.common.evaluation import greedy_return
 
-THEOREM3 = ControlAffineProblem(
-    name="Theorem 3",
-    horizon=1.0,
-    low=[-1.0],
-    high=[1.0],
-    initial_state=[2.0],
-    drift=lambda t, x, ops: ops.stack([0.0]),
-    control_matrix=lambda t, x, ops: ops.matrix([[1.0]]),
-    control_cost=1.0,
-    terminal_reward=lambda x, ops: -(x[0] ** 2),
-)
 register_problem("sb3_bnaf_tests/Theorem3-v0", THEOREM3)
 # From x(0) = 1 the optimal control is interior: u* = -x(0) / (1 + T) = -0.5 throughout (x' = u is
 # integrated exactly, so this holds for the discretised problem too), J* = -(T u*^2 + (1 + T u*)^2)

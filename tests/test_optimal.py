@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import gymnasium as gym
@@ -211,3 +212,33 @@ def test_cli_effort_flags(capsys: pytest.CaptureFixture[str]) -> None:
         with pytest.raises(SystemExit):
             optimal.main(["--env", PENDULUM, "--dt", "0.5", "--quiet", *bad])
         assert bad[0] in capsys.readouterr().err
+
+
+def test_resampled_controls_keep_the_times_and_a_start_is_refined():
+    from sb3_bnaf.optimal.solver import resample_controls
+
+    coarse = np.array([[1.0], [2.0], [3.0]])
+    np.testing.assert_array_equal(resample_controls(coarse, 0.2, 6, 0.1)[:, 0], [1, 1, 2, 2, 3, 3])
+    np.testing.assert_array_equal(resample_controls(np.repeat(coarse, 2, axis=0), 0.1, 3, 0.2)[:, 0], [1, 2, 3])
+    # A given start that is already the optimum (Theorem 3's problem from 1: u = -1/2) is kept.
+    from theorem3 import THEOREM3
+
+    from sb3_bnaf import register_problem
+
+    register_problem("sb3_bnaf_tests/StartsTheorem3-v0", THEOREM3, initial_state=[1.0])
+    solution = solve("sb3_bnaf_tests/StartsTheorem3-v0", starts=[np.full((10, 1), -0.5)], dp_points=21)
+    assert solution.value == pytest.approx(-0.5, abs=1e-9) and "1 given start(s)" in solution.method
+    with pytest.raises(ValueError, match="starts: each must have shape"):
+        solve("sb3_bnaf_tests/StartsTheorem3-v0", starts=[np.zeros((3, 1))], dp_points=21)
+
+
+def test_stored_values_at_other_steps():
+    # The Δt sweep's J*(Δt), stored beside the defaults (python -m sb3_bnaf.optimal --env ID --dt X --write).
+    for env_id in ("sb3_bnaf/VanDerPol-v0", "sb3_bnaf/Pendulum-v0"):
+        for dt in (0.2, 0.05):
+            entry = optimal.reference_entry(env_id, dt)
+            assert f"--dt {dt}" in entry["command"] and entry["value"] <= 0
+            assert optimal.reference_value(env_id, dt) == entry["value"]
+    assert all(" dt=" not in env_id for env_id in optimal.known_env_ids())
+    with pytest.raises(KeyError, match=re.escape("no stored optimal value for 'sb3_bnaf/VanDerPol-v0 dt=0.3'")):
+        optimal.reference_value("sb3_bnaf/VanDerPol-v0", 0.3)

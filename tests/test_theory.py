@@ -16,7 +16,7 @@ from scipy.optimize import minimize
 
 from sb3_bnaf.common.quadratic import (
     ControlCostPrecision,
-    ControlModel,
+    ControlTerms,
     GradientCentre,
     QuadraticHead,
     QuadraticParts,
@@ -32,12 +32,12 @@ def optimal_value(obs: th.Tensor) -> th.Tensor:
 
 def theorem1_q(obs: th.Tensor, actions: th.Tensor, dt: float) -> th.Tensor:
     """The Q of (21) built from the RB / GB parts: V = V*, P = r dt, mu~ = 1/2 r^-1 g^T grad_x V*."""
-    model = ControlModel(dt, control_cost=1.0, control_matrix=[[1.0]])
-    head = QuadraticHead(np.array([-1.0]), np.array([1.0]), bounded=True, squash="clip")
+    terms = ControlTerms(dt, control_cost=1.0, control_matrix=[[1.0]])
+    head = QuadraticHead(np.array([-1.0]), np.array([1.0]), free_centre=True, squash="clip")
     obs = obs.detach().requires_grad_(True)
     value = optimal_value(obs)
-    centre, greedy = head.centre_and_greedy(GradientCentre(model)(None, obs, value))
-    parts = QuadraticParts(value, centre, greedy, ControlCostPrecision(model)(None, obs))
+    centre, greedy = head.centre_and_greedy(GradientCentre(terms)(None, obs, value))
+    parts = QuadraticParts(value, centre, greedy, ControlCostPrecision(terms)(None, obs))
     return head.q_values(actions, parts).detach(), head.q_values(greedy, parts).detach()
 
 
@@ -79,7 +79,7 @@ def test_theorem1_q_is_maximised_at_the_lq_control():
         assert abs(grid[q.argmax(), 0].item() - (-x / (1 + HORIZON - t))) <= 1e-3
 
 
-def best_fit_residual(bounded: bool, k: int) -> float:
+def best_fit_residual(free_centre: bool, k: int) -> float:
     """The smallest sup_u |Q(t_{k-1}, 2, u) + u^2 dt + (2 + u dt)^2| found over one family.
 
     NAF (24): Q = V - P (u - mu)^2 with mu = tanh(nu) in U. The paper's family (19): Q = V -
@@ -87,7 +87,7 @@ def best_fit_residual(bounded: bool, k: int) -> float:
     Nelder-Mead from many starts, evaluating Q with the package's head.
     """
     dt = 1.0 / k
-    head = QuadraticHead(np.array([-1.0]), np.array([1.0]), bounded=bounded, squash="clip" if bounded else "tanh")
+    head = QuadraticHead(np.array([-1.0]), np.array([1.0]), free_centre=free_centre, squash="clip" if free_centre else "tanh")
     u = th.linspace(-1, 1, 201, dtype=th.float64).unsqueeze(-1)
     target = -(u[:, 0] ** 2) * dt - (2 + u[:, 0] * dt) ** 2
 
@@ -114,7 +114,7 @@ def best_fit_residual(bounded: bool, k: int) -> float:
 @pytest.mark.parametrize("k", [10])
 def test_theorem3_naf_family_cannot_fit_but_bounded_family_can(k):
     dt = 1.0 / k
-    naf = best_fit_residual(bounded=False, k=k)
-    bnaf = best_fit_residual(bounded=True, k=k)
+    naf = best_fit_residual(free_centre=False, k=k)
+    bnaf = best_fit_residual(free_centre=True, k=k)
     assert naf > dt / 8  # Theorem 3: no NAF-family function does better
     assert bnaf < dt / 8 / 10  # the paper's family fits the target (it is itself quadratic in u)

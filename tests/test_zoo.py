@@ -16,9 +16,11 @@ import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
 import optuna
 import pytest
+import torch as th
 import yaml
 from huggingface_sb3 import EnvironmentName
 from optuna.trial import TrialState
@@ -42,6 +44,7 @@ from sb3_bnaf.zoo import (
     sample_bnaf_params,
     sample_gb_bnaf_params,
     sample_naf_params,
+    set_search_options,
     set_tuning_budget,
     trial_entry,
 )
@@ -113,7 +116,10 @@ def test_default_config_resolution() -> None:
     assert default_config("ddpg", "sb3_bnaf/DubinsCar-v0") == str(hyperparams_file("ddpg"))
     assert default_config("ddpg", "Pendulum-v1") == str(hyperparams_file("ddpg"))
     assert default_config("ddpg", "LunarLanderContinuous-v3") is None  # the Zoo's own file
-    assert default_config("td3", "sb3_bnaf/VanDerPol-v0") is None
+    # The peers of issue #17 read the project's files on the problems, the Zoo's own elsewhere.
+    for algo in ("td3", "sac"):
+        assert default_config(algo, "sb3_bnaf/VanDerPol-v0") == str(hyperparams_file(algo))
+        assert default_config(algo, "Pendulum-v1") is None
 
 
 def _manager(
@@ -122,6 +128,28 @@ def _manager(
     return ExperimentManager(
         argparse.Namespace(), algo, env_id, str(tmp_path), n_timesteps=n_timesteps, eval_freq=-1, hyperparams=hyperparams
     )
+
+
+@pytest.mark.parametrize("algo", ["rb_bnaf", "gb_bnaf"])
+def test_rb_and_gb_bnaf_on_gymnasiums_pendulum(tmp_path: Path, algo: str) -> None:
+    """The Pendulum-v1 entries: P = r dt = 0.02 x 0.05, and GB-BNAF's centre 1/2 r^-1 g^T grad V = 75 dV/dtheta'."""
+    model, _ = _manager(tmp_path, algo, "Pendulum-v1", {"learning_starts": 64}, n_timesteps=200).setup_experiment()
+    model.learn(200)
+    assert model.num_timesteps == 200 and np.isfinite(model.logger.name_to_value["train/loss"])
+    obs = th.as_tensor(model.replay_buffer.sample(16).observations)
+    parts = model.policy.parts(obs)
+    th.testing.assert_close(parts.precision, th.full((16, 1, 1), 0.001))
+    if algo == "gb_bnaf":
+        obs = obs.clone().requires_grad_(True)
+        (grad,) = th.autograd.grad(model.q_net.value(obs).sum(), obs)
+        th.testing.assert_close(parts.centre[:, 0], 0.5 / 0.02 * 3.0 * grad[:, 2])
+    # The reward of the entry's derivation: -(q + r u^2) dt with r = 0.02, dt = 0.05, on the environment itself.
+    env = gym.make("Pendulum-v1").unwrapped
+    env.reset(seed=0)
+    theta, speed = env.state
+    _, reward, *_ = env.step(np.array([1.5], np.float32))
+    wrapped = (theta + np.pi) % (2 * np.pi) - np.pi
+    assert reward == pytest.approx(-(wrapped**2 + 0.1 * speed**2) - 0.02 * 1.5**2 * 0.05, rel=1e-6)
 
 
 def test_decaying_noise_from_the_file(tmp_path: Path) -> None:
@@ -196,6 +224,29 @@ def test_samplers() -> None:
 
     for algo, cls in CLASSES.items():
         assert ALGOS[algo] is cls and algo in HYPERPARAMS_SAMPLER and algo in HYPERPARAMS_CONVERTER
+
+
+def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
+    options = dict(n_steps=5, n_value_networks=2, centre_penalty=1e-3, hjb_weight=0.1)
+    try:
+        set_search_options(True, has_problem=True)
+        kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
+        assert kwargs["policy_kwargs"] == {"net_arch": [256, 128], "squash": "clip", "n_value_networks": 2}
+        assert (kwargs["n_steps"], kwargs["centre_penalty"], kwargs["hjb_weight"]) == (5, 1e-3, 0.1)
+        model = CLASSES["bnaf"]("MlpPolicy", "sb3_bnaf/VanDerPol-v0", **kwargs)  # the sampled kwargs build a model
+        assert model.n_steps == 5 and model.q_net.n_value_networks == 2 and model.hjb_weight == 0.1
+        # NAF's centre is in U: no penalty; GB-BNAF's only with create_graph.
+        assert "centre_penalty" not in sample_naf_params(_fixed(**options), 1, 1, {})
+        assert "centre_penalty" not in sample_gb_bnaf_params(_fixed(squash="tanh", create_graph=False, **options), 1, 1, {})
+        assert "centre_penalty" in sample_gb_bnaf_params(_fixed(squash="tanh", create_graph=True, **options), 1, 1, {})
+        set_search_options(True, has_problem=False)  # e.g. Pendulum-v1: no HJB term
+        kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
+        assert "hjb_weight" not in kwargs and kwargs["n_steps"] == 5
+    finally:
+        set_search_options(False)
+    kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
+    assert not {"n_steps", "centre_penalty", "hjb_weight"} & set(kwargs)
+    assert "n_value_networks" not in kwargs["policy_kwargs"]
 
 
 def test_a_trial_becomes_a_tuned_hyperparameter_file(tmp_path: Path) -> None:
@@ -390,12 +441,13 @@ def test_main_job_runs(tmp_path: Path, capsys: pytest.CaptureFixture, quick_solv
 
 
 # =============================================================================== optimisation
-@pytest.mark.parametrize("algo", list(ALGO_CLASSES))
-def test_optimize(tmp_path: Path, algo: str) -> None:
+@pytest.mark.parametrize("algo, search_options", [*((algo, False) for algo in ALGO_CLASSES), ("gb_bnaf", True)])
+def test_optimize(tmp_path: Path, algo: str, search_options: bool) -> None:
     storage, load_study = _storage("sqlite" if algo == "naf" else "journal", tmp_path)
     args = ["train", "--algo", algo, "--env", "sb3_bnaf/Pendulum-v0", "-n", "200", "-f", str(tmp_path), "--seed", "0"]
     args += ["-optimize", "--n-trials", "2", "--n-evaluations", "1", "--eval-episodes", "1", "--no-optim-plots"]
     args += ["--storage", storage, "--study-name", "s", "--num-threads", "1", "--verbose", "0"]
+    args += ["--search-options"] if search_options else []
     assert cli_main(args) == 0
     trials = load_study("s").trials
     assert [trial.state for trial in trials] == [TrialState.COMPLETE] * 2
@@ -403,6 +455,10 @@ def test_optimize(tmp_path: Path, algo: str) -> None:
     assert {"learning_rate", "batch_size", "tau", "net_width", "net_depth", "noise_std", "noise_decay_fraction"} <= params
     assert ("squash" in params) == (algo != "naf")
     assert ("create_graph" in params) == (algo == "gb_bnaf")
+    options = {"n_steps", "n_value_networks", "hjb_weight"}  # the problem is known: the HJB term is searched
+    assert options <= params if search_options else not options & params
+    for trial in trials:  # GB-BNAF's centre penalty only with the loss through grad_x V
+        assert ("centre_penalty" in trial.params) == (search_options and trial.params["create_graph"])
     assert list((tmp_path / algo).glob("report_*.csv"))  # the Zoo's report (pandas)
 
 
@@ -656,9 +712,10 @@ def test_unknown_environment(tmp_path: Path) -> None:
 def test_problem_missing_from_a_hyperparameter_file(tmp_path: Path) -> None:
     path = re.escape(str(hyperparams_file("rb_bnaf")))
     with pytest.raises(
-        ValueError, match=rf"{path} has no entry for the environment 'Pendulum-v1'.*covers: sb3_bnaf/DubinsCar-v0"
+        ValueError,
+        match=rf"{path} has no entry for the environment 'MountainCarContinuous-v0'.*covers: Pendulum-v1, sb3_bnaf/Dubins",
     ):
-        cli_main(["train", "--algo", "rb_bnaf", "--env", "Pendulum-v1", "-f", str(tmp_path)])
+        cli_main(["train", "--algo", "rb_bnaf", "--env", "MountainCarContinuous-v0", "-f", str(tmp_path)])
     conf = tmp_path / "mine.yml"
     conf.write_text(yaml.safe_dump({"sb3_bnaf/VanDerPol-v0": {"n_timesteps": 100, "policy": "MlpPolicy"}}))
     with pytest.raises(ValueError, match=rf"{re.escape(str(conf))} has no entry for the environment 'sb3_bnaf/Pendulum-v0'"):
@@ -710,6 +767,8 @@ def test_heartbeat_flags() -> None:
     assert own.heartbeat == TrialHeartbeat(5, 20, 3) and rest == ["--algo", "naf"]
     assert split_arguments([], "prog")[0].heartbeat == TrialHeartbeat()  # on by default
     assert split_arguments(["--heartbeat-interval", "0"], "prog")[0].heartbeat is None  # off
+    assert split_arguments(["--search-options"], "prog")[0].search_options
+    assert not split_arguments([], "prog")[0].search_options
     for bad in (
         ["--heartbeat-interval", "-1"],
         ["--heartbeat-interval", "10", "--grace-period", "5"],

@@ -6,7 +6,7 @@ from sb3_bnaf.naf.policies import NAFPolicy
 class BNAFPolicy(NAFPolicy):
     """Q = V - (u - mu~)^T P (u - mu~) + (mu - mu~)^T P (mu - mu~), networks V, mu~ and L (§5.1)."""
 
-    bounded = True
+    free_centre = True
 
 
 MlpPolicy = BNAFPolicy

@@ -25,9 +25,9 @@ def flush_denormals() -> Iterator[None]:
     Why: Adam's first moment of a parameter whose gradient is exactly zero (e.g. the weights of a
     dead ReLU unit) decays by beta1 each step into the subnormal range, and there it sticks: with
     round-to-nearest, 0.9 times a subnormal of fewer than 5 ulps rounds back to itself.
-    Arithmetic on subnormals is slow on x86: measured on a 2-core Xeon, after 2000 BNAF updates a
-    fifth of Adam's first moments were subnormal and the fused Adam step took 6.9 times as long
-    (``benchmarks/experiments/denormals.py``, ``benchmarks/results/denormals.txt``). Values below 1.2e-38
+    Arithmetic on subnormals is slow on x86, and after a few thousand updates many of Adam's first
+    moments are subnormal (measured by ``benchmarks/experiments/denormals.py``, recorded in
+    ``benchmarks/results/denormals.txt`` and docs/benchmark/THROUGHPUT.md). Values below 1.2e-38
     carry no information for these networks; flushing them to zero changes nothing else. The mode is per thread: with several
     torch threads only the calling thread's share of a kernel is covered.
     """

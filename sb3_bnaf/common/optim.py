@@ -17,8 +17,8 @@ class LeanAdam(th.optim.Adam):
     """torch's Adam (fused by default), whose ``step`` calls the fused kernel directly when it can.
 
     For the few small tensors of these networks, ``Adam.step`` spends longer in Python (checking
-    every option per call, building and grouping the tensor lists) than in its fused kernel:
-    measured here about 250 us against about 100 us for the kernel call alone. This ``step`` makes
+    every option per call, building and grouping the tensor lists) than in its fused kernel (the
+    measurement is in docs/benchmark/THROUGHPUT.md). This ``step`` makes
     the same two calls Adam's fused path makes (``_foreach_add_`` on the step counts, then
     ``torch._fused_adam_``) with the parameter and state lists built once, so the update is the
     same to the bit. Everything else goes through ``Adam.step``: a closure, ``amsgrad``,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import warnings
 from typing import Any, ClassVar
 
 import numpy as np
@@ -20,7 +21,7 @@ from sb3_bnaf.common.optim import LeanAdam
 from sb3_bnaf.common.quadratic import (
     CholeskyPrecision,
     ControlCostPrecision,
-    ControlModel,
+    ControlTerms,
     GradientCentre,
     NetworkCentre,
     QuadraticHead,
@@ -46,6 +47,9 @@ class QuadraticQNetwork(nn.Module):
         Where the centre and P come from (network outputs or the problem).
     net_arch, activation_fn:
         Hidden layers of each network.
+    n_value_networks:
+        How many V networks (networks 0 to K - 1): with K > 1 the Bellman target takes the
+        smallest of their target values (clipped double V, as TD3's critics); V is network 0.
     """
 
     def __init__(
@@ -58,6 +62,7 @@ class QuadraticQNetwork(nn.Module):
         precision_source: nn.Module,
         net_arch: list[int],
         activation_fn: type[nn.Module],
+        n_value_networks: int = 1,
     ) -> None:
         super().__init__()
         self.features_extractor = features_extractor
@@ -68,7 +73,8 @@ class QuadraticQNetwork(nn.Module):
         self.head = head
         self.centre_source = centre_source
         self.precision_source = precision_source
-        output_dims = [1]
+        self.n_value_networks = n_value_networks
+        output_dims = [1] * n_value_networks
         self._centre_index = self._precision_index = None
         if centre_source.num_outputs:
             self._centre_index = len(output_dims)
@@ -98,6 +104,12 @@ class QuadraticQNetwork(nn.Module):
     def value(self, obs: th.Tensor) -> th.Tensor:
         """V(s), shape (B,): only network 0 is evaluated (the Bellman target needs nothing else)."""
         return self.mlp(self.features(obs), nets=slice(0, 1))[0, :, 0]
+
+    def target_value(self, obs: th.Tensor) -> th.Tensor:
+        """The value of the Bellman target: V(s), or the smallest of the K value networks' values, shape (B,)."""
+        if self.n_value_networks == 1:
+            return self.value(obs)
+        return self.mlp(self.features(obs), nets=slice(0, self.n_value_networks))[:, :, 0].min(dim=0).values
 
     def greedy(self, obs: th.Tensor) -> th.Tensor:
         """mu(s), shape (B, m); a centre network alone gives it (V and L are not evaluated)."""
@@ -137,15 +149,17 @@ class QuadraticQNetwork(nn.Module):
         )
         centre, greedy = self.head.centre_and_greedy(self.centre_source(raw_centre, obs, value))
         precision = self.precision_source(raw_precision, obs)
-        return QuadraticParts(value=value, centre=centre, greedy=greedy, precision=precision)
+        extra_values = out[1 : self.n_value_networks, :, 0] if self.n_value_networks > 1 else None
+        return QuadraticParts(value=value, centre=centre, greedy=greedy, precision=precision, extra_values=extra_values)
 
 
 class QuadraticPolicy(BasePolicy):
     """Policy of the NAF family: a quadratic Q-network, its target copy, and the greedy action.
 
-    Subclasses choose the parts of the head with three class attributes: ``bounded`` (the
-    paper's family instead of NAF's), ``precision_from`` (``"network"`` or ``"control_cost"``)
-    and ``centre_from`` (``"network"`` or ``"gradient"``).
+    Subclasses choose the parts of the head with three class attributes: ``free_centre`` (the
+    paper's family, whose centre mu~ may leave U, instead of NAF's, whose centre is squashed
+    into U), ``precision_from`` (``"network"`` or ``"control_cost"``) and ``centre_from``
+    (``"network"`` or ``"gradient"``).
 
     Parameters
     ----------
@@ -161,20 +175,30 @@ class QuadraticPolicy(BasePolicy):
         ``"tanh"`` (default) or ``"clip"``: how the greedy action is put into U.
     create_graph:
         GB-BNAF: differentiate the loss through :math:`\\nabla_x V` (default False).
+    n_value_networks:
+        1 (default, the paper's) or more V networks, whose smallest target value is the Bellman
+        target (clipped double V against over-optimism, as TD3's two critics; not in the paper).
+    average_tau:
+        None (default, the paper's): the greedy policy is the online network's. A number in (0, 1]:
+        the policy acts (in rollouts and ``predict()``) with a Polyak average of the online network,
+        updated by this coefficient after each gradient step (averaged iterates; not in the paper).
     problem:
         A :class:`~sb3_bnaf.problems.ControlAffineProblem`; the algorithms fill it in from the
         environment. RB-BNAF and GB-BNAF read r and g from it.
-    control_cost, control_matrix, dt:
-        r, g and Δt_k for an environment without a problem (callables of (t, x) or constants).
+    control_cost, control_matrix, dt_k:
+        r, g and the environment step Δt_k for an environment without a problem (r and g:
+        callables of (t, x) or constants).
     time_in_observation:
         Whether the observation is ``[t, x]`` (True for this package's problems).
     features_extractor_class, features_extractor_kwargs, normalize_images:
         As in SB3 (the gradient-based centre requires a flattening extractor).
     optimizer_class, optimizer_kwargs:
         The optimizer (default :class:`~sb3_bnaf.common.optim.LeanAdam`: torch's fused Adam, stepped directly).
+    dt:
+        The former name of ``dt_k`` (models saved before the rename pass it): deprecated.
     """
 
-    bounded: ClassVar[bool] = False
+    free_centre: ClassVar[bool] = False
     precision_from: ClassVar[str] = "network"
     centre_from: ClassVar[str] = "network"
 
@@ -190,21 +214,29 @@ class QuadraticPolicy(BasePolicy):
         activation_fn: type[nn.Module] = nn.ReLU,
         squash: str = "tanh",
         create_graph: bool = False,
+        n_value_networks: int = 1,
+        average_tau: float | None = None,
         problem: Any = None,
         control_cost: Any = None,
         control_matrix: Any = None,
-        dt: float | None = None,
+        dt_k: float | None = None,
         time_in_observation: bool = True,
         features_extractor_class: type[BaseFeaturesExtractor] = FlattenExtractor,
         features_extractor_kwargs: dict[str, Any] | None = None,
         normalize_images: bool = True,
         optimizer_class: type[th.optim.Optimizer] = LeanAdam,
         optimizer_kwargs: dict[str, Any] | None = None,
+        dt: float | None = None,
     ) -> None:
+        if dt is not None:
+            if dt_k is not None and dt_k != dt:
+                raise ValueError(f"dt is the former name of dt_k: give one of them, got dt={dt!r} and dt_k={dt_k!r}")
+            warnings.warn("policy_kwargs 'dt' is now called 'dt_k' (the environment step Δt_k)", FutureWarning, stacklevel=2)
+            dt_k = dt
         if not isinstance(action_space, spaces.Box):
             raise ValueError(f"{type(self).__name__} needs a Box action space, got {action_space}")
         if optimizer_kwargs is None and optimizer_class in (th.optim.Adam, th.optim.AdamW):
-            # One fused kernel for all parameters: about 4x faster than the per-tensor loop on CPU.
+            # One fused kernel for all parameters, not a loop over the tensors (docs/benchmark/THROUGHPUT.md).
             optimizer_kwargs = {"fused": True}
         super().__init__(
             observation_space,
@@ -221,20 +253,30 @@ class QuadraticPolicy(BasePolicy):
         if any(int(width) < 1 for width in net_arch):
             raise ValueError(f"net_arch must list positive layer widths, got {net_arch}")
         self.net_arch = [int(width) for width in net_arch]
+        if not (
+            isinstance(n_value_networks, (int, np.integer))
+            and not isinstance(n_value_networks, bool)
+            and n_value_networks >= 1
+        ):
+            raise ValueError(f"n_value_networks must be an integer >= 1, got {n_value_networks!r}")
+        self.n_value_networks = int(n_value_networks)
+        if average_tau is not None and not (isinstance(average_tau, (float, int)) and 0 < average_tau <= 1):
+            raise ValueError(f"average_tau must be in (0, 1] or None, got {average_tau!r}")
+        self.average_tau = None if average_tau is None else float(average_tau)
         self.activation_fn = activation_fn
         self.squash = squash
         self.create_graph = create_graph
         self.problem = problem
         self.control_cost = control_cost
         self.control_matrix = control_matrix
-        self.dt = dt
+        self.dt_k = dt_k
         self.time_in_observation = time_in_observation
         # Validates squash before any network is built.
-        QuadraticHead(action_space.low, action_space.high, self.bounded, squash)
+        QuadraticHead(action_space.low, action_space.high, self.free_centre, squash)
         self._build(lr_schedule)
 
     # --------------------------------------------------------------- build
-    def _control_model(self) -> ControlModel:
+    def _control_terms(self) -> ControlTerms:
         """r, g and Δt_k from the problem, or from the explicit arguments (which take precedence)."""
         control_cost, control_matrix = self.control_cost, self.control_matrix
         if self.problem is not None:
@@ -245,22 +287,22 @@ class QuadraticPolicy(BasePolicy):
             missing.append("control_cost (r)")
         if self.centre_from == "gradient" and control_matrix is None:
             missing.append("control_matrix (g)")
-        if self.dt is None:
-            missing.append("dt (the step Δt_k)")
+        if self.dt_k is None:
+            missing.append("dt_k (the environment step Δt_k)")
         if missing:
             raise ValueError(
                 f"{type(self).__name__} needs the problem's {', '.join(missing)}: use an environment that exposes "
                 "`problem` and `dt_k` (e.g. the sb3_bnaf/... environments) or pass them in policy_kwargs"
             )
-        return ControlModel(self.dt, control_cost, control_matrix, self.time_in_observation)
+        return ControlTerms(self.dt_k, control_cost, control_matrix, self.time_in_observation)
 
     def make_q_net(self) -> QuadraticQNetwork:
         action_dim = int(np.prod(self.action_space.shape))
-        head = QuadraticHead(self.action_space.low, self.action_space.high, self.bounded, self.squash)
-        needs_model = self.precision_from == "control_cost" or self.centre_from == "gradient"
-        model = self._control_model() if needs_model else None
-        precision = CholeskyPrecision(action_dim) if self.precision_from == "network" else ControlCostPrecision(model)
-        centre = NetworkCentre(action_dim) if self.centre_from == "network" else GradientCentre(model, self.create_graph)
+        head = QuadraticHead(self.action_space.low, self.action_space.high, self.free_centre, self.squash)
+        needs_terms = self.precision_from == "control_cost" or self.centre_from == "gradient"
+        terms = self._control_terms() if needs_terms else None
+        precision = CholeskyPrecision(action_dim) if self.precision_from == "network" else ControlCostPrecision(terms)
+        centre = NetworkCentre(action_dim) if self.centre_from == "network" else GradientCentre(terms, self.create_graph)
         return QuadraticQNetwork(
             self.observation_space,
             self.normalize_images,
@@ -270,6 +312,7 @@ class QuadraticPolicy(BasePolicy):
             precision,
             self.net_arch,
             self.activation_fn,
+            self.n_value_networks,
         ).to(self.device)
 
     def _build(self, lr_schedule: Schedule) -> None:
@@ -277,6 +320,12 @@ class QuadraticPolicy(BasePolicy):
         self.q_net_target = copy.deepcopy(self.q_net)
         self.q_net_target.requires_grad_(False)
         self.q_net_target.train(False)
+        #: The averaged network the policy acts with (average_tau), or None: it acts with q_net.
+        self.q_net_average: QuadraticQNetwork | None = None
+        if self.average_tau is not None:
+            self.q_net_average = copy.deepcopy(self.q_net)
+            self.q_net_average.requires_grad_(False)
+            self.q_net_average.train(False)
         self.optimizer = self.optimizer_class(self.q_net.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
         # predict() computes the greedy action in numpy only where it is this package's own formula:
         # a subclass that overrides how the greedy action is made keeps its override.
@@ -293,10 +342,12 @@ class QuadraticPolicy(BasePolicy):
             activation_fn=self.activation_fn,
             squash=self.squash,
             create_graph=self.create_graph,
+            n_value_networks=self.n_value_networks,
+            average_tau=self.average_tau,
             problem=self.problem,
             control_cost=self.control_cost,
             control_matrix=self.control_matrix,
-            dt=self.dt,
+            dt_k=self.dt_k,
             time_in_observation=self.time_in_observation,
             features_extractor_class=self.features_extractor_class,
             features_extractor_kwargs=self.features_extractor_kwargs,
@@ -311,6 +362,11 @@ class QuadraticPolicy(BasePolicy):
     @property
     def head(self) -> QuadraticHead:
         return self.q_net.head
+
+    @property
+    def acting_net(self) -> QuadraticQNetwork:
+        """The network whose greedy action the policy plays: the average (``average_tau``) or the online one."""
+        return self.q_net if self.q_net_average is None else self.q_net_average
 
     def _autograd_for_centre(self) -> contextlib.AbstractContextManager:
         # SB3's predict() runs under no_grad; the gradient-based centre needs autograd all the same.
@@ -332,7 +388,7 @@ class QuadraticPolicy(BasePolicy):
     def greedy_actions(self, obs: th.Tensor) -> th.Tensor:
         """The greedy action mu(s) in U, in the environment's units, shape (B, m)."""
         with self._autograd_for_centre():
-            return self.q_net.greedy(obs)
+            return self.acting_net.greedy(obs)
 
     def forward(self, obs: PyTorchObs, deterministic: bool = True) -> th.Tensor:
         return self._predict(obs, deterministic=deterministic)
@@ -362,7 +418,7 @@ class QuadraticPolicy(BasePolicy):
         self.set_training_mode(False)
         observation = observation.reshape(-1, *space.shape)
         with th.no_grad():
-            actions = self.q_net.greedy_numpy(observation) if self._greedy_is_ours else None
+            actions = self.acting_net.greedy_numpy(observation) if self._greedy_is_ours else None
             if actions is None:
                 # The head's buffer gives the device; SB3's `device` property walks all parameters (~30 us).
                 obs_tensor = th.as_tensor(observation, device=self.q_net.head.low.device)

@@ -59,6 +59,8 @@ class QuadraticParts(NamedTuple):
     centre: th.Tensor  #: the centre of the quadratic (mu~, or NAF's mu), shape (B, m)
     greedy: th.Tensor  #: the greedy action mu(s) in U, shape (B, m)
     precision: th.Tensor  #: P(s), positive definite, shape (B, m, m)
+    #: V of the second and further value networks (clipped double V), shape (K - 1, B); None with one V.
+    extra_values: th.Tensor | None = None
 
 
 class QuadraticHead(nn.Module):
@@ -68,18 +70,18 @@ class QuadraticHead(nn.Module):
     ----------
     low, high:
         The action box U = [low, high] in the environment's units.
-    bounded:
+    free_centre:
         ``True`` for the paper's family (18)-(19) (BNAF and its variants: the centre is
         unconstrained), ``False`` for NAF (24) (the centre is squashed into U).
     squash:
         ``"tanh"`` or ``"clip"``: the map from the unconstrained centre into U.
     """
 
-    def __init__(self, low: np.ndarray, high: np.ndarray, bounded: bool, squash: str = "tanh") -> None:
+    def __init__(self, low: np.ndarray, high: np.ndarray, free_centre: bool, squash: str = "tanh") -> None:
         super().__init__()
         if squash not in SQUASHES:
             raise ValueError(f"squash must be one of {SQUASHES}, got {squash!r}")
-        self.bounded = bounded
+        self.free_centre = free_centre
         self.squash_name = squash
         self._squash: Callable[[th.Tensor, th.Tensor, th.Tensor], th.Tensor] = tanh_box if squash == "tanh" else clip_box
         self.register_buffer("low", th.as_tensor(np.asarray(low), dtype=th.float32))
@@ -103,7 +105,7 @@ class QuadraticHead(nn.Module):
 
     def centre_and_greedy(self, raw_centre: Array) -> tuple[Array, Array]:
         """(centre, greedy action) from the unconstrained output of the centre source."""
-        if self.bounded:
+        if self.free_centre:
             return raw_centre, self.squash(raw_centre)
         mu = self.squash(raw_centre)
         return mu, mu
@@ -146,13 +148,13 @@ class QuadraticHead(nn.Module):
         )
 
 
-class ControlModel(nn.Module):
-    """What RB-BNAF and GB-BNAF know of the problem: r(t, x), g(t, x) and the step Δt_k.
+class ControlTerms(nn.Module):
+    """What RB-BNAF and GB-BNAF know of the problem: the control terms r(t, x) and g(t, x), and the step Δt_k.
 
     Parameters
     ----------
-    dt:
-        The environment step Δt_k.
+    dt_k:
+        The environment step Δt_k = T / k.
     control_cost:
         r(t, x) -> (B, m, m) tensor (e.g. :meth:`ControlAffineProblem.r`), or a constant
         (a scalar for m = 1, or an m x m matrix).
@@ -165,15 +167,15 @@ class ControlModel(nn.Module):
 
     def __init__(
         self,
-        dt: float,
+        dt_k: float,
         control_cost: Any,
         control_matrix: Any = None,
         time_in_observation: bool = True,
     ) -> None:
         super().__init__()
-        if not (isinstance(dt, numbers.Real) and np.isfinite(dt) and dt > 0):
-            raise ValueError(f"dt (the environment step Δt_k) must be a number > 0, got {dt!r}")
-        self.dt = float(dt)
+        if not (isinstance(dt_k, numbers.Real) and np.isfinite(dt_k) and dt_k > 0):
+            raise ValueError(f"dt_k (the environment step Δt_k) must be a number > 0, got {dt_k!r}")
+        self.dt_k = float(dt_k)
         self.time_in_observation = time_in_observation
         self._r_fn, self._r_const = self._callable_or_constant(control_cost, "control_cost")
         self._g_fn, self._g_const = self._callable_or_constant(control_matrix, "control_matrix")
@@ -226,6 +228,12 @@ class ControlModel(nn.Module):
         return th.as_tensor(self._g_fn(t, x)).to(obs)
 
 
+def _renamed_terms(state_dict: dict[str, Any], prefix: str, *args: Any) -> None:
+    """Models saved before ControlModel became ControlTerms hold its buffers under ``model.``: read them as ``terms.``."""
+    for key in [key for key in state_dict if key.startswith(prefix + "model.")]:
+        state_dict[prefix + "terms." + key[len(prefix + "model.") :]] = state_dict.pop(key)
+
+
 class CholeskyPrecision(nn.Module):
     """P = L L^T with L lower triangular, exp() on its diagonal (the usual NAF parameterisation)."""
 
@@ -252,12 +260,13 @@ class ControlCostPrecision(nn.Module):
 
     num_outputs = 0
 
-    def __init__(self, model: ControlModel) -> None:
+    def __init__(self, terms: ControlTerms) -> None:
         super().__init__()
-        self.model = model
+        self.terms = terms
+        self._register_load_state_dict_pre_hook(_renamed_terms)
 
     def forward(self, raw: th.Tensor | None, obs: th.Tensor) -> th.Tensor:
-        r = self.model.r(obs) * self.model.dt
+        r = self.terms.r(obs) * self.terms.dt_k
         return r.expand(obs.shape[0], *r.shape[-2:])
 
 
@@ -279,7 +288,7 @@ class GradientCentre(nn.Module):
 
     Parameters
     ----------
-    model:
+    terms:
         Where r, g and the split of the observation into (t, x) come from.
     create_graph:
         If True, the loss is differentiated through :math:`\nabla_x V` as well (second order);
@@ -289,19 +298,20 @@ class GradientCentre(nn.Module):
     needs_value_gradient = True
     num_outputs = 0
 
-    def __init__(self, model: ControlModel, create_graph: bool = False) -> None:
+    def __init__(self, terms: ControlTerms, create_graph: bool = False) -> None:
         super().__init__()
-        if not model.has_control_matrix:
+        if not terms.has_control_matrix:
             raise ValueError("GB-BNAF needs the control matrix g(t, x): pass policy_kwargs=dict(control_matrix=...)")
-        self.model = model
+        self.terms = terms
+        self._register_load_state_dict_pre_hook(_renamed_terms)
         self.create_graph = create_graph
 
     def forward(self, raw: th.Tensor | None, obs: th.Tensor, value: th.Tensor) -> th.Tensor:
         # retain_graph: the loss still backpropagates through V after this gradient is taken.
         (grad_obs,) = th.autograd.grad(value.sum(), obs, create_graph=self.create_graph, retain_graph=True)
-        grad_x = self.model.state_gradient(grad_obs)
-        g = self.model.g(obs)
-        r = self.model.r(obs)
+        grad_x = self.terms.state_gradient(grad_obs)
+        g = self.terms.g(obs)
+        r = self.terms.r(obs)
         gt_grad = (g.transpose(-1, -2) @ grad_x.unsqueeze(-1)).squeeze(-1)  # (B, m)
         if r.shape[-1] == 1:
             centre = 0.5 * gt_grad / r[..., 0]

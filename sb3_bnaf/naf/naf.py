@@ -25,6 +25,7 @@ from stable_baselines3.common.vec_env import VecEnv
 from torch import nn
 from torch.nn import functional as F
 
+from sb3_bnaf.common.hjb import HJBResidual
 from sb3_bnaf.common.networks import NUMPY_ACTIVATIONS
 from sb3_bnaf.common.noise import DecayingOrnsteinUhlenbeckNoise, learn_start
 from sb3_bnaf.common.numerics import flush_denormals
@@ -37,23 +38,46 @@ LOSSES = ("mse", "huber")
 
 
 def bellman_loss(
-    q_net: QuadraticQNetwork, q_net_target: QuadraticQNetwork, replay_data: ReplayBufferSamples, gamma: float, loss: str
+    q_net: QuadraticQNetwork,
+    q_net_target: QuadraticQNetwork,
+    replay_data: ReplayBufferSamples,
+    gamma: float,
+    loss: str,
+    centre_penalty: float = 0.0,
+    hjb: HJBResidual | None = None,
+    hjb_weight: float = 0.0,
 ) -> tuple[th.Tensor, QuadraticParts]:
     """The loss of Q(s, u) against y = r + gamma (1 - done) V_target(s'), and the parts of Q at s.
+
+    With several value networks, each Q_k = V_k + A is fitted to the target made of the smallest
+    target value (clipped double V). ``centre_penalty`` adds that weight times the mean squared
+    distance of the centre outside U, in half-ranges; ``hjb`` with ``hjb_weight`` adds that weight
+    times the mean squared HJB residual of V (:class:`~sb3_bnaf.common.hjb.HJBResidual`).
 
     A function of the networks (not a method) so that one ``torch.compile`` of it serves every
     model with the same architecture: the networks are arguments, not guarded constants.
     """
     discounts = replay_data.discounts if replay_data.discounts is not None else gamma
     with th.no_grad():
-        next_values = q_net_target.value(replay_data.next_observations).unsqueeze(-1)
+        next_values = q_net_target.target_value(replay_data.next_observations).unsqueeze(-1)
         targets = (replay_data.rewards + (1 - replay_data.dones) * discounts * next_values).squeeze(-1)
     head = q_net.head
     # The buffer holds SB3's scaled actions; the head works in the environment's units.
     actions = head.unscale_actions(replay_data.actions)
     parts = q_net(replay_data.observations)
-    q_values = head.q_values(actions, parts)
-    value = F.mse_loss(q_values, targets) if loss == "mse" else F.smooth_l1_loss(q_values, targets)
+    criterion = F.mse_loss if loss == "mse" else F.smooth_l1_loss
+    if parts.extra_values is None:
+        value = criterion(head.q_values(actions, parts), targets)
+    else:
+        # The advantage is shared; each value network gets its own mean loss, summed as TD3's critics' are.
+        values = th.cat([parts.value.unsqueeze(0), parts.extra_values])
+        q_values = values + head.advantage(actions, parts)
+        value = criterion(q_values, targets.expand_as(q_values)) * values.shape[0]
+    if centre_penalty:
+        outside = th.relu((parts.centre - head.action_centre).abs() / head.action_half_range - 1)
+        value = value + centre_penalty * outside.square().sum(-1).mean()
+    if hjb is not None and hjb_weight:
+        value = value + hjb_weight * hjb(q_net.value, replay_data.observations).square().mean()
     return value, parts
 
 
@@ -73,29 +97,37 @@ class BellmanLoss(nn.Module):
         #: The names of the online network's parameters in this module, in ``q_net.parameters()`` order.
         self.online_parameter_names = tuple(f"q_net.{name}" for name, _ in q_net.named_parameters())
 
-    def forward(self, replay_data: ReplayBufferSamples, gamma: float, loss: str) -> tuple[th.Tensor, QuadraticParts]:
+    def forward(
+        self, replay_data: ReplayBufferSamples, gamma: float, loss: str, centre_penalty: float = 0.0
+    ) -> tuple[th.Tensor, QuadraticParts]:
         """:func:`bellman_loss` of the two networks on a batch."""
-        return bellman_loss(self.q_net, self.q_net_target, replay_data, gamma, loss)
+        return bellman_loss(self.q_net, self.q_net_target, replay_data, gamma, loss, centre_penalty)
 
 
 def loss_and_gradients(
-    loss_module: BellmanLoss, parameters: tuple[th.Tensor, ...], replay_data: ReplayBufferSamples, gamma: float, loss: str
+    loss_module: BellmanLoss,
+    parameters: tuple[th.Tensor, ...],
+    replay_data: ReplayBufferSamples,
+    gamma: float,
+    loss: str,
+    centre_penalty: float = 0.0,
 ) -> tuple[th.Tensor, QuadraticParts, tuple[th.Tensor, ...]]:
     """The Bellman loss, the parts of Q, and the gradient of the loss by the online network's ``parameters``.
 
     The same numbers as ``bellman_loss`` followed by ``loss.backward()``. Under ``torch.compile``,
     ``torch.func.grad`` puts the forward and the backward in one graph, with no autograd engine and
-    no separate backward function between them: on the 2-core CPU VM, 0.69 of the time per gradient
-    of the compiled loss and ``backward()`` (``benchmarks/experiments/func_grad_ab.py``).
+    no separate backward function between them (its gain is measured by
+    ``benchmarks/experiments/func_grad_ab.py``, in docs/benchmark/THROUGHPUT.md).
     """
 
-    def loss_of(values: tuple[th.Tensor, ...]) -> tuple[th.Tensor, tuple[th.Tensor, QuadraticParts]]:
+    def loss_of(values: tuple[th.Tensor, ...]) -> tuple[th.Tensor, tuple[th.Tensor, tuple[th.Tensor, ...]]]:
         named = dict(zip(loss_module.online_parameter_names, values))
-        value, parts = th.func.functional_call(loss_module, named, (replay_data, gamma, loss))
-        return value, (value, parts)
+        value, parts = th.func.functional_call(loss_module, named, (replay_data, gamma, loss, centre_penalty))
+        # torch.func returns tensors only: the parts without an absent (None) entry.
+        return value, (value, tuple(part for part in parts if part is not None))
 
     gradients, (value, parts) = th.func.grad(loss_of, has_aux=True)(parameters)
-    return value, parts, gradients
+    return value, QuadraticParts(*parts), gradients
 
 
 @functools.cache
@@ -132,6 +164,12 @@ class NAF(OffPolicyAlgorithm):
     :param n_steps: n-step returns (1 by default)
     :param loss: ``"mse"`` (default) or ``"huber"``
     :param max_grad_norm: clip the gradient norm to this value (None: no clipping)
+    :param centre_penalty: beyond the paper, off by default (0): the weight of a penalty on the centre mu~
+        outside U, the mean over the batch of sum_j max(0, abs(mu~_j - c_j) / s_j - 1)^2 (in half-ranges s of U).
+        For the paper's family only (NAF's centre is in U); GB-BNAF needs ``create_graph=True`` for it
+    :param hjb_weight: beyond the paper, off by default (0): the weight of the squared residual of the
+        Hamilton-Jacobi-Bellman equation of V at the replayed states, times Δt_k (:class:`~sb3_bnaf.common.hjb.HJBResidual`);
+        needs the environment's problem (f, g, q, r, a diagonal r) and the time in the observation
     :param torch_compile: compile the update with ``torch.compile``: the loss and, by ``torch.func.grad``, its
         gradient in one graph (GB-BNAF: the loss, then ``backward()``). See docs/benchmark/THROUGHPUT.md for the
         measured gain on CPU; the first update of a process compiles for 8-30 s; needs a C++ compiler
@@ -168,6 +206,8 @@ class NAF(OffPolicyAlgorithm):
         n_steps: int = 1,
         loss: str = "mse",
         max_grad_norm: float | None = None,
+        centre_penalty: float = 0.0,
+        hjb_weight: float = 0.0,
         torch_compile: bool = False,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
@@ -187,6 +227,9 @@ class NAF(OffPolicyAlgorithm):
             raise ValueError(f"loss must be one of {LOSSES}, got {loss!r}")
         if max_grad_norm is not None and not max_grad_norm > 0:
             raise ValueError(f"max_grad_norm must be > 0 or None, got {max_grad_norm!r}")
+        for name, weight in (("centre_penalty", centre_penalty), ("hjb_weight", hjb_weight)):
+            if isinstance(weight, bool) or not (isinstance(weight, numbers.Real) and np.isfinite(weight) and weight >= 0):
+                raise ValueError(f"{name} must be a finite number >= 0 (0: off), got {weight!r}")
         if learning_starts is None:
             learning_starts = int(batch_size)
         super().__init__(
@@ -217,6 +260,8 @@ class NAF(OffPolicyAlgorithm):
         )
         self.loss = loss
         self.max_grad_norm = max_grad_norm
+        self.centre_penalty = float(centre_penalty)
+        self.hjb_weight = float(hjb_weight)
         self.torch_compile = bool(torch_compile)
         self._last_parts: QuadraticParts | None = None
         if _init_setup_model:
@@ -238,11 +283,21 @@ class NAF(OffPolicyAlgorithm):
         super()._setup_model()
         self.q_net = self.policy.q_net
         self.q_net_target = self.policy.q_net_target
+        self._check_options()
+        self._hjb = self._make_hjb_residual() if self.hjb_weight else None
         compile_loss = self.torch_compile
+        if compile_loss and self._hjb is not None:
+            # The residual takes grad V by autograd inside the loss, as GB-BNAF's centre does (below).
+            warnings.warn(
+                f"{type(self).__name__}: torch_compile=True is not used with hjb_weight > 0 (the residual takes "
+                "grad V by autograd inside the loss); training with the eager loss",
+                stacklevel=2,
+            )
+            compile_loss = False
         if compile_loss and self.q_net.centre_source.needs_value_gradient:
             # GB-BNAF takes grad_x V by autograd inside the loss: the graph breaks there, torch.func.grad
-            # does not apply, and the compiled loss measured slower than the eager one (0.92x at one
-            # thread, 0.79x at two; docs/benchmark/THROUGHPUT.md). With create_graph=True it cannot
+            # does not apply, and the compiled loss measured slower than the eager one
+            # (docs/benchmark/THROUGHPUT.md). With create_graph=True it cannot
             # compile at all, and its retain_graph=True needs AOTAutograd's donated buffers off, a
             # process-wide switch. So GB-BNAF always trains with the eager loss.
             warnings.warn(
@@ -258,12 +313,37 @@ class NAF(OffPolicyAlgorithm):
         self._bellman_loss_module = BellmanLoss(self.q_net, self.q_net_target)
         self._params = list(self.q_net.parameters())
         self._target_params = list(self.q_net_target.parameters())
+        average = self.policy.q_net_average
+        self._average_params = [] if average is None else list(average.parameters())
         self._mode_dependent = not (
             type(self.q_net.features_extractor) is FlattenExtractor and type(self.q_net.mlp.activation) in NUMPY_ACTIVATIONS
         )
         # Running statistics (batch norm in a features extractor) are copied to the target, as in TD3.
         self._batch_norm_stats = get_parameters_by_name(self.q_net, ["running_"])
         self._batch_norm_stats_target = get_parameters_by_name(self.q_net_target, ["running_"])
+
+    def _check_options(self) -> None:
+        """The options beyond the paper need what they act on: a clear error where it is missing."""
+        policy = self.policy
+        if self.centre_penalty and not policy.free_centre:
+            raise ValueError(
+                f"centre_penalty acts on a centre that may leave U; {type(self).__name__}'s centre is squashed into U "
+                "by construction (use BNAF, RB-BNAF or GB-BNAF, or centre_penalty=0)"
+            )
+        if self.centre_penalty and policy.centre_from == "gradient" and not policy.create_graph:
+            raise ValueError(
+                "centre_penalty > 0 for GB-BNAF needs policy_kwargs create_graph=True: its centre 1/2 r^-1 g^T grad_x V "
+                "is otherwise a constant of the loss, and the penalty would have no gradient"
+            )
+
+    def _make_hjb_residual(self) -> HJBResidual:
+        policy = self.policy
+        if policy.problem is None or policy.dt_k is None or not policy.time_in_observation:
+            raise ValueError(
+                "hjb_weight > 0 needs the problem (f, g, q, r), its step dt and observations [t, x]: use an environment "
+                "that exposes `problem` and `dt_k` (the sb3_bnaf/... environments) or pass policy_kwargs problem= and dt_k="
+            )
+        return HJBResidual(policy.problem, policy.dt_k).to(self.device)
 
     def _fill_in_problem(self) -> None:
         """Give the policy the environment's problem and Δt_k (RB-BNAF and GB-BNAF read r and g from it)."""
@@ -287,8 +367,8 @@ class NAF(OffPolicyAlgorithm):
             )
         if "problem" not in self.policy_kwargs and self.env.has_attr("problem"):
             self.policy_kwargs["problem"] = self.env.get_attr("problem", [0])[0]
-        if "dt" not in self.policy_kwargs and self.env.has_attr("dt_k"):
-            self.policy_kwargs["dt"] = self.env.get_attr("dt_k", [0])[0]
+        if "dt_k" not in self.policy_kwargs and "dt" not in self.policy_kwargs and self.env.has_attr("dt_k"):
+            self.policy_kwargs["dt_k"] = self.env.get_attr("dt_k", [0])[0]
 
     def train(self, gradient_steps: int, batch_size: int = 128) -> None:
         # As TD3: the online network trains in training mode (batch norm, dropout in an extractor). The
@@ -319,12 +399,14 @@ class NAF(OffPolicyAlgorithm):
             with th.no_grad():
                 # Polyak averaging, theta' <- (1 - tau) theta' + tau theta, in one fused call.
                 th._foreach_lerp_(self._target_params, self._params, self.tau)
+                if self._average_params:  # the network the policy acts with (average_tau)
+                    th._foreach_lerp_(self._average_params, self._params, self.policy.average_tau)
             if self._batch_norm_stats:  # none in the default networks: no call on the hot path
                 polyak_update(self._batch_norm_stats, self._batch_norm_stats_target, 1.0)
             losses.append(loss.detach())
         self._n_updates += gradient_steps
         # Kept for the head statistics, which are only computed when the logs are written.
-        self._last_parts = QuadraticParts(*(part.detach() for part in parts))
+        self._last_parts = QuadraticParts(*(None if part is None else part.detach() for part in parts))
         return (losses[0] if len(losses) == 1 else th.stack(losses).mean()).item()
 
     def _loss_with_gradients(self, replay_data: ReplayBufferSamples) -> tuple[th.Tensor, QuadraticParts]:
@@ -333,12 +415,19 @@ class NAF(OffPolicyAlgorithm):
         # False) would get a gradient and be stepped, so then autograd's backward() does it.
         if self._loss_and_gradients is not None and all(p.requires_grad for p in self._params):
             loss, parts, gradients = self._loss_and_gradients(
-                self._bellman_loss_module, tuple(p.detach() for p in self._params), replay_data, self.gamma, self.loss
+                self._bellman_loss_module,
+                tuple(p.detach() for p in self._params),
+                replay_data,
+                self.gamma,
+                self.loss,
+                self.centre_penalty,
             )
             for parameter, gradient in zip(self._params, gradients):
                 parameter.grad = gradient
             return loss, parts
-        loss, parts = self._loss_function(self.q_net, self.q_net_target, replay_data, self.gamma, self.loss)
+        loss, parts = self._loss_function(
+            self.q_net, self.q_net_target, replay_data, self.gamma, self.loss, self.centre_penalty, self._hjb, self.hjb_weight
+        )
         self.policy.optimizer.zero_grad(set_to_none=True)
         loss.backward()
         return loss, parts
@@ -397,6 +486,7 @@ class NAF(OffPolicyAlgorithm):
             "q_net_target",
             "_params",
             "_target_params",
+            "_average_params",
             "_batch_norm_stats",
             "_batch_norm_stats_target",
             "_mode_dependent",
@@ -404,6 +494,7 @@ class NAF(OffPolicyAlgorithm):
             "_loss_function",
             "_loss_and_gradients",
             "_bellman_loss_module",
+            "_hjb",
         ]
         return [*super()._excluded_save_params(), *excluded]
 

@@ -6,7 +6,7 @@ from sb3_bnaf.common.policies import QuadraticPolicy
 class NAFPolicy(QuadraticPolicy):
     """Q = V - (u - mu)^T P (u - mu), mu = tanh_{alpha,beta}(network) in U (NAF family, (24))."""
 
-    bounded = False
+    free_centre = False
     precision_from = "network"
     centre_from = "network"
 

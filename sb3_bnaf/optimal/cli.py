@@ -12,9 +12,11 @@ import platform
 from collections.abc import Sequence
 from pathlib import Path
 
+import gymnasium as gym
+
 from sb3_bnaf.optimal.plot import plot_solution
 from sb3_bnaf.optimal.reference import NOTES_VALUES, data_path, reference_value, write_reference
-from sb3_bnaf.optimal.solver import solve
+from sb3_bnaf.optimal.solver import resample_controls, solve
 
 __all__ = ["main"]
 
@@ -32,6 +34,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--dp-points", default=None, help="DP grid points per state dimension, comma-separated for several grids (n <= 2)"
     )
     parser.add_argument("--max-iter", type=int, default=None, help="L-BFGS-B iterations of a full refinement")
+    parser.add_argument(
+        "--start-from-dt",
+        type=float,
+        default=None,
+        help="also refine the optimum at this other step, resampled to --dt (a finer step's optimum is at least "
+        "about a coarser one's; the global stage alone can miss that at a fine step)",
+    )
     parser.add_argument("--plot", default=None, help="write a PNG of the solution (with --env all: one per problem)")
     parser.add_argument("--write", action="store_true", help="store the value in the package data (default settings only)")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
@@ -39,8 +48,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     env_ids = list(NOTES_VALUES) if args.env == "all" else [args.env]
     env_kwargs = {key: v for key in ("dt", "integrator", "substeps") if (v := getattr(args, key)) is not None}
-    if args.write and env_kwargs:
-        parser.error("--write stores values for the default env settings only (drop --dt/--integrator/--substeps)")
+    if args.write and set(env_kwargs) - {"dt"}:
+        parser.error("--write stores values for the default integrator and sub-steps only (drop --integrator/--substeps)")
     effort = {}
     if args.dp_points is not None:
         try:
@@ -55,15 +64,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         effort["max_iter"] = args.max_iter
     total = 0.0
     for env_id in env_ids:
-        solution = solve(env_id, thorough=args.thorough, seed=args.seed, verbose=not args.quiet, **effort, **env_kwargs)
+        starts = []
+        if args.start_from_dt is not None:
+            coarse = solve(env_id, seed=args.seed, verbose=not args.quiet, **{**env_kwargs, "dt": args.start_from_dt})
+            base = gym.make(env_id, **env_kwargs).unwrapped
+            starts.append(resample_controls(coarse.controls, coarse.dt, base.num_steps, base.dt_k))
+        solution = solve(
+            env_id, thorough=args.thorough, seed=args.seed, verbose=not args.quiet, starts=starts, **effort, **env_kwargs
+        )
         total += solution.solve_time
         line = f"{solution.problem_name} ({env_id}): J* = {solution.value:.8f}  (k = {solution.num_steps}"
         line += f", {solution.solve_time:.1f} s)"
-        if not env_kwargs:
+        if not set(env_kwargs) - {"dt"}:
             with contextlib.suppress(KeyError, FileNotFoundError):
-                line += f"  stored: {reference_value(env_id):.8f}"
-            if env_id in NOTES_VALUES:
-                line += f"  notes: {NOTES_VALUES[env_id]}"
+                line += f"  stored: {reference_value(env_id, env_kwargs.get('dt')):.8f}"
+        if not env_kwargs and env_id in NOTES_VALUES:
+            line += f"  notes: {NOTES_VALUES[env_id]}"
         print(line)
         print(f"    {solution.method}")
         if args.plot:
@@ -73,7 +89,14 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"    plot: {plot_solution(solution, path)}")
         if args.write:
             command = f"python -m sb3_bnaf.optimal --env {env_id}" + (" --thorough" if args.thorough else "") + " --write"
-            for flag, value in (("--seed", args.seed or None), ("--dp-points", args.dp_points), ("--max-iter", args.max_iter)):
+            flags = (
+                ("--dt", args.dt),
+                ("--start-from-dt", args.start_from_dt),
+                ("--seed", args.seed or None),
+                ("--dp-points", args.dp_points),
+                ("--max-iter", args.max_iter),
+            )
+            for flag, value in flags:
                 if value is not None:
                     command = command.replace(" --write", f" {flag} {value} --write")
             stored = write_reference(solution, command)

@@ -16,6 +16,7 @@ from sb3_bnaf.optimal.solver import OptimalSolution
 __all__ = [
     "NOTES_VALUES",
     "data_path",
+    "dt_key",
     "known_env_ids",
     "load_reference_values",
     "reference_entry",
@@ -48,13 +49,18 @@ def load_reference_values() -> dict[str, dict[str, Any]]:
     return {key: entry for key, entry in json.loads(text).items() if not key.startswith("_")}
 
 
+def dt_key(env_id: str, dt: float | None) -> str:
+    """The table's key of ``env_id`` at step ``dt`` (the plain id at the default step, None)."""
+    return env_id if dt is None else f"{env_id} dt={float(dt):g}"
+
+
 def known_env_ids() -> list[str]:
-    """The env ids that have a stored reference value."""
-    return sorted(load_reference_values())
+    """The env ids that have a stored reference value at their default settings."""
+    return sorted(key for key in load_reference_values() if " dt=" not in key)
 
 
-def reference_entry(env_id: str) -> dict[str, Any]:
-    """The stored record of ``env_id``'s J* (value, how it was found, the regenerating command).
+def reference_entry(env_id: str, dt: float | None = None) -> dict[str, Any]:
+    """The stored record of ``env_id``'s J* (value, how it was found, the regenerating command), at step ``dt``.
 
     Raises
     ------
@@ -62,18 +68,21 @@ def reference_entry(env_id: str) -> dict[str, Any]:
         If no value is stored for ``env_id``; the message lists the known ids.
     """
     entries = load_reference_values()
-    if env_id not in entries:
-        raise KeyError(f"no stored optimal value for {env_id!r}; known env ids: {', '.join(sorted(entries))}")
-    return dict(entries[env_id])
+    key = dt_key(env_id, dt)
+    if key not in entries:
+        raise KeyError(f"no stored optimal value for {key!r}; stored: {', '.join(sorted(entries))}")
+    return dict(entries[key])
 
 
-def reference_value(env_id: str) -> float:
-    """The stored J* of a registered problem at its default environment settings.
+def reference_value(env_id: str, dt: float | None = None) -> float:
+    """The stored J* of a registered problem at its default environment settings (or another step ``dt``).
 
     Parameters
     ----------
     env_id:
         A registered id, e.g. ``"sb3_bnaf/Pendulum-v0"``.
+    dt:
+        The environment's ``dt`` keyword, for the Δt sweep's values (None: the default step).
 
     Returns
     -------
@@ -85,19 +94,20 @@ def reference_value(env_id: str) -> float:
     KeyError
         If no value is stored for ``env_id``; the message lists the known ids.
     """
-    return float(reference_entry(env_id)["value"])
+    return float(reference_entry(env_id, dt)["value"])
 
 
 def write_reference(solution: OptimalSolution, command: str) -> bool:
-    """Store ``solution`` as the reference of its env id unless a better value is stored."""
-    if solution.env_id is None or solution.env_kwargs:
-        raise ValueError("only solutions of a registered id at default settings can be stored")
+    """Store ``solution`` as the reference of its env id (at its ``dt``) unless a better value is stored."""
+    if solution.env_id is None or set(solution.env_kwargs) - {"dt"}:
+        raise ValueError("only solutions of a registered id at default settings (or another dt) can be stored")
     path = data_path()
     data = json.loads(path.read_text(encoding="utf-8")) if path.exists() else {}
-    old = data.get(solution.env_id)
+    key = dt_key(solution.env_id, solution.env_kwargs.get("dt"))
+    old = data.get(key)
     if old is not None and old["value"] > solution.value + 1e-12:
         return False
-    data[solution.env_id] = {
+    data[key] = {
         "problem": solution.problem_name,
         "value": solution.value,
         "num_steps": solution.num_steps,

@@ -138,6 +138,13 @@ def _make_env(env: str | gym.Env, env_kwargs: Mapping[str, Any]) -> tuple[gym.En
     return env, (spec.id if spec is not None else None), kwargs
 
 
+def resample_controls(controls: np.ndarray, dt_from: float, num_steps: int, dt_to: float) -> np.ndarray:
+    """A piecewise-constant control sequence of step ``dt_from`` on ``num_steps`` steps of ``dt_to`` (same times)."""
+    controls = np.asarray(controls, dtype=np.float64)
+    index = np.minimum(((np.arange(num_steps) + 0.5) * dt_to / dt_from).astype(int), len(controls) - 1)
+    return controls[index]
+
+
 def solve(
     env: str | gym.Env,
     *,
@@ -151,6 +158,7 @@ def solve(
     max_iter: int | None = None,
     seed: int = 0,
     verbose: bool = False,
+    starts: Sequence[np.ndarray] = (),
     **env_kwargs: Any,
 ) -> OptimalSolution:
     """The best control sequence of an environment's discretised problem, and J*.
@@ -191,6 +199,9 @@ def solve(
         Seed of the random starts (the result is deterministic given the seed).
     verbose:
         Show progress bars (tqdm, on stderr).
+    starts:
+        More control sequences, each ``(k, m)``, refined fully beside the global stage's (e.g. a
+        coarser step's optimum with each control repeated, for a finer Δt).
     **env_kwargs:
         Keyword arguments for ``gym.make`` (``dt``, ``integrator``, ``substeps``,
         ``initial_state``), only with an environment id.
@@ -268,6 +279,13 @@ def solve(
         history["multistart_refined"] = value
         fully = min(keep, refined)
         descriptions.append(f"{num_starts} structured starts, the best {refined} refined briefly, {fully} of them fully")
+    for start in starts:
+        start = np.asarray(start, dtype=np.float64)
+        if start.shape != (disc.k, disc.m):
+            raise ValueError(f"starts: each must have shape (k, m) = ({disc.k}, {disc.m}), got {start.shape}")
+        candidates.append(refine(disc, start, max_iter))
+    if len(starts):
+        descriptions.append(f"{len(starts)} given start(s) refined fully")
     value, controls = max(candidates, key=lambda item: item[0])
     value, states = disc.simulate(controls)  # the reported value: the env's arithmetic, once more
     history["evaluations"] = float(disc.evaluations)

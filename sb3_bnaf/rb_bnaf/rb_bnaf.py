@@ -13,7 +13,7 @@ class RBBNAF(BNAF):
 
     r and Δt_k come from the environment's ``problem`` and ``dt_k`` attributes (the
     ``sb3_bnaf/...`` environments have them); elsewhere pass
-    ``policy_kwargs=dict(control_cost=..., dt=...)``.
+    ``policy_kwargs=dict(control_cost=..., dt_k=...)``.
     """
 
     policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": MlpPolicy}

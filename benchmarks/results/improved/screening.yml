@@ -1,0 +1,26 @@
+# The screening of the options beyond the paper (issue #17): 2 seeds (0, 1), 1000 episodes, one option
+# on top of the authors' settings (hyperparams/<algo>.yml) each, written by the command in `settings`'s
+# experiment (python -m sb3_bnaf.benchmark ... --hyperparams ... --csv <this csv>). Report:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/screening.yml --seeds 0,1 \
+#       --only bnaf:sb3_bnaf/VanDerPol-v0,gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/SCREENING.md
+paper:
+  csv: ../paper.csv
+  settings: "the authors' (hyperparams/<algo>.yml)"
+nstep5:
+  csv: screen_nstep5.csv
+  settings: "n_steps: 5"
+twin:
+  csv: screen_twin.csv
+  settings: "policy_kwargs n_value_networks=2 (clipped double V)"
+penalty:
+  csv: screen_penalty.csv
+  settings: "centre_penalty: 0.01 (GB-BNAF with create_graph=True)"
+hjb:
+  csv: screen_hjb.csv
+  settings: "hjb_weight: 1.0 (GB-BNAF pendulum: seed 0 only, seed 1 stopped at episode 60)"
+average:
+  csv: screen_average.csv
+  settings: "policy_kwargs average_tau=0.001 (the policy acts with a Polyak average of the online network)"
+create_graph:
+  csv: ../tuning/gb_create_graph.csv
+  settings: "create_graph=True (TUNING.md §3B; the baseline of the GB-BNAF centre penalty)"

@@ -1,0 +1,73 @@
+"""The aggregate statistics (sb3_bnaf.analysis) and the preset report (sb3_bnaf.improved_report)."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+
+from sb3_bnaf.analysis import iqm, normalised_score, probability_of_improvement, stratified_bootstrap_interval
+from sb3_bnaf.improved_report import main, zero_control_return
+
+
+def test_iqm_is_the_mean_of_the_middle_half():
+    assert iqm([1, 2, 3, 4, 5, 6, 7, 8]) == pytest.approx(4.5)  # (3 + 4 + 5 + 6) / 4
+    assert iqm([0, 0, 1, 1000]) == pytest.approx(0.5)  # one outlier does not move it
+    with pytest.raises(ValueError, match="at least one score"):
+        iqm([])
+
+
+def test_stratified_bootstrap_resamples_within_tasks():
+    # One run per task: every resample is the same runs, so the interval is the point.
+    assert stratified_bootstrap_interval({"a": [1.0], "b": [3.0]}, statistic=np.mean) == pytest.approx((2.0, 2.0))
+    rng = np.random.default_rng(1)
+    scores = {"a": rng.normal(0, 1, 10), "b": rng.normal(5, 1, 10)}
+    low, high = stratified_bootstrap_interval(scores, statistic=np.mean, repetitions=4000)
+    pooled = np.concatenate(list(scores.values()))
+    assert low < pooled.mean() < high
+    # The stratified interval of the mean is about 1.96 sqrt((var_a + var_b) / 4 / 10): the tasks' offset is not noise.
+    stderr = np.sqrt((scores["a"].var() + scores["b"].var()) / 4 / 10)
+    assert (high - low) == pytest.approx(2 * 1.96 * stderr, rel=0.15)
+    assert stratified_bootstrap_interval(scores, seed=3) == stratified_bootstrap_interval(scores, seed=3)
+    with pytest.raises(ValueError, match="confidence must be in"):
+        stratified_bootstrap_interval(scores, confidence=1.0)
+
+
+def test_probability_of_improvement_counts_wins_and_half_ties():
+    assert probability_of_improvement({"t": [2, 3]}, {"t": [1, 1]}) == 1.0
+    assert probability_of_improvement({"t": [1, 2]}, {"t": [1, 3]}) == pytest.approx((0.5 + 0 + 1 + 0) / 4)
+    assert probability_of_improvement({"a": [1], "b": [0]}, {"a": [0], "b": [1]}) == 0.5  # averaged over tasks
+    with pytest.raises(ValueError, match="same tasks"):
+        probability_of_improvement({"a": [1]}, {"b": [1]})
+
+
+def test_normalised_score_and_the_zero_control():
+    np.testing.assert_allclose(normalised_score([-3.0, -1.0, 0.0], zero_control=-3.0, optimum=0.0), [0, 2 / 3, 1])
+    with pytest.raises(ValueError, match="must exceed"):
+        normalised_score([0.0], zero_control=0.0, optimum=-1.0)
+    # Theorem-free check on the pendulum: u = 0 from (pi, 0) stays at the top, sigma = -pi (TUNING.md).
+    assert zero_control_return("sb3_bnaf/Pendulum-v0") == pytest.approx(-np.pi, abs=1e-6)
+
+
+def test_report_from_two_experiments(tmp_path):
+    env = "sb3_bnaf/Pendulum-v0"
+    for name, offsets in (("paper", {"bnaf": -1.0, "ddpg": -0.5}), ("better", {"bnaf": -0.05})):
+        with open(tmp_path / f"{name}.csv", "w", newline="") as f:
+            writer = csv.writer(f)
+            writer.writerow(["algo", "env", "seed", "episode", "greedy_return"])
+            for algo, level in offsets.items():
+                for seed in (5, 6, 7):
+                    for episode in (0, 20, 40):
+                        writer.writerow([algo, env, seed, episode, level - 0.01 * seed - (40 - episode) / 40])
+    (tmp_path / "experiments.yml").write_text(
+        "paper:\n  csv: paper.csv\n  settings: the authors'\nbetter:\n  csv: better.csv\n  settings: an option\n"
+    )
+    out = tmp_path / "docs" / "IMPROVED.md"
+    main(["--experiments", str(tmp_path / "experiments.yml"), "--seeds", "5,6,7", "--out", str(out)])
+    text = out.read_text()
+    assert (tmp_path / "docs" / "improved_Pendulum-v0.png").stat().st_size > 10_000
+    # The better preset's median at episode 40 is -0.05 - 0.06 = -0.11, and it beats DDPG on every pair.
+    assert f"| {env} | " in text and "bnaf (better) | 40 | 3 | -0.1100 |" in text
+    assert f"| {env} | bnaf (better) | " in text.split("against the baselines")[1]
+    assert "| 1.00 | – | – |" in text

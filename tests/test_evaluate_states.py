@@ -1,0 +1,72 @@
+"""python -m sb3_bnaf.evaluate_states on Theorem 3's problem from x(0) = 1, whose optima are known in closed form.
+
+From x(0) = z' with |z'| <= 2 the optimum is u = -z'/2 throughout (x' = u is integrated exactly),
+J*(z') = -z'^2 / 2. The optimal open-loop control from z = 1 (u = -1/2) replayed from z' returns
+-1/4 - (z' - 1/2)^2.
+"""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+from theorem3 import THEOREM3
+
+from sb3_bnaf import BNAF, register_problem
+from sb3_bnaf.evaluate_states import heatmap, main, state_set
+from sb3_bnaf.optimal.states import optimal_values
+
+ENV_ID = "sb3_bnaf_tests/StatesTheorem3-v0"
+register_problem(ENV_ID, THEOREM3, initial_state=[1.0])
+
+
+def test_optimal_values_of_many_states_from_one_dynamic_programme():
+    states = np.linspace(-1.5, 1.5, 7)[:, None]
+    optima = optimal_values(ENV_ID, states)
+    np.testing.assert_allclose(optima.values, -(states[:, 0] ** 2) / 2, atol=1e-7)
+    np.testing.assert_allclose(optima.controls[:, :, 0], np.repeat(-states / 2, 10, axis=1), atol=1e-3)
+    assert "one DP" in optima.method
+    each = optimal_values(ENV_ID, states[::3], per_state=True)  # a full solve per state
+    np.testing.assert_allclose(each.values, -(states[::3, 0] ** 2) / 2, atol=1e-7)
+    assert "a solve() per state" in each.method
+
+
+def test_state_set_box_grid_and_random():
+    z, path = np.array([1.0, 0.0]), np.array([[1.0, 0.0], [0.0, 0.1], [-1.0, 0.0]])
+    grid = state_set(z, path, 0.5, grid=3, random=None, seed=0)
+    # span = (2, 0.25): the second component moves less than the floor.
+    np.testing.assert_allclose(sorted(set(grid[:, 0])), [0.0, 1.0, 2.0])
+    np.testing.assert_allclose(sorted(set(grid[:, 1])), [-0.125, 0.0, 0.125])
+    drawn = state_set(z, path, 0.5, grid=None, random=20, seed=3)
+    assert drawn.shape == (20, 2) and np.all(np.abs(drawn - z) <= [1.0, 0.125])
+    np.testing.assert_array_equal(drawn, state_set(z, path, 0.5, grid=None, random=20, seed=3))
+    with pytest.raises(ValueError, match="--grid must be >= 2"):
+        state_set(z, path, 0.5, grid=1, random=None, seed=0)
+
+
+def test_command_against_closed_form_optima(tmp_path):
+    model = BNAF("MlpPolicy", ENV_ID, seed=0, learning_starts=32, batch_size=32)
+    model.learn(200)
+    model.save(tmp_path / "model.zip")
+    out = tmp_path / "out"
+    assert (
+        main(["--algo", "bnaf", "--env", ENV_ID, "--model", str(tmp_path / "model.zip"), "--grid", "5", "--out", str(out)])
+        == 0
+    )
+    rows = list(csv.DictReader(open(out / "states.csv")))
+    assert len(rows) == 5
+    for row in rows:
+        x = float(row["x1"])
+        assert float(row["optimum"]) == pytest.approx(-(x**2) / 2, abs=1e-6)
+        assert float(row["open_loop"]) == pytest.approx(-0.25 - (x - 0.5) ** 2, abs=1e-9)
+        assert float(row["policy"]) <= float(row["optimum"]) + 1e-9  # nothing beats the optimum
+    summary = (out / "summary.md").read_text()
+    assert "| open loop (the optimal controls from z) | " in summary and "share within the target" in summary
+
+
+def test_heatmap_is_drawn(tmp_path):
+    states = np.stack(np.meshgrid(np.linspace(0, 1, 4), np.linspace(-1, 1, 4)), -1).reshape(-1, 2)
+    gaps = {"policy": np.linspace(0.001, 1, 16), "open loop": np.linspace(0.01, 2, 16)}
+    heatmap(states, gaps, np.array([0.5, 0.0]), ["x1", "x2"], tmp_path / "h.png")
+    assert (tmp_path / "h.png").stat().st_size > 10_000

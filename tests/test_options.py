@@ -1,0 +1,217 @@
+"""The options beyond the paper (issue #17): clipped double V, the centre penalty, the HJB residual.
+
+Each is checked against an independent computation of what it adds to the loss, and each is off
+by default (the paper's algorithms are unchanged: the other test files cover them).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch as th
+from theorem3 import THEOREM3
+from torch.nn import functional as F
+
+from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF
+from sb3_bnaf.common.hjb import HJBResidual
+from sb3_bnaf.naf.naf import bellman_loss
+from sb3_bnaf.problems import ControlAffineProblem
+from sb3_bnaf.problems.paper import VAN_DER_POL
+
+ENV_ID = "sb3_bnaf/VanDerPol-v0"
+
+
+def lq_value(obs: th.Tensor, scale: float = 1.0) -> th.Tensor:
+    """scale * V*(t, x) of Theorem 3's problem where the bound is inactive: -x^2 / (1 + T - t)."""
+    return -scale * obs[:, 1] ** 2 / (2.0 - obs[:, 0])
+
+
+def filled_model(algo, policy_kwargs=None, **kwargs):
+    model = algo("MlpPolicy", ENV_ID, seed=0, learning_starts=64, batch_size=64, policy_kwargs=policy_kwargs, **kwargs)
+    model.learn(200)
+    return model, model.replay_buffer.sample(64)
+
+
+# ---------------------------------------------------------------------------------- HJB residual
+def test_hjb_residual_vanishes_on_the_optimal_value_and_matches_a_hand_computation():
+    hjb = HJBResidual(THEOREM3, dt_k=0.1)
+    t = th.linspace(0.0, 0.9, 10, dtype=th.float64)
+    x = th.linspace(-0.9, 0.9, 10, dtype=th.float64)  # |u*| = |x| / (2 - t) < 1: the bound is inactive
+    obs = th.stack(th.meshgrid(t, x, indexing="ij"), -1).reshape(-1, 2)
+    assert hjb(lq_value, obs).abs().max().item() < 1e-12
+    # V = 3 V*: V_t = -3x^2/tau^2, V_x = -6x/tau (tau = 2 - t); u = clip(V_x / 2, -1, 1); R = V_t + V_x u - u^2.
+    tt, xx = obs[:, 0].numpy(), obs[:, 1].numpy()
+    tau = 2 - tt
+    v_t, v_x = -3 * xx**2 / tau**2, -6 * xx / tau
+    u = np.clip(v_x / 2, -1, 1)
+    expected = 0.1 * (v_t + v_x * u - u**2)
+    np.testing.assert_allclose(hjb(lambda o: lq_value(o, 3.0), obs).detach().numpy(), expected, rtol=1e-12, atol=1e-14)
+    assert (np.abs(u) == 1).any() and (np.abs(u) < 1).any()  # both branches of the clip are checked
+
+
+def test_hjb_residual_on_van_der_pol_with_a_state_dependent_g():
+    # V = sin(t) x1^2 + x1 x2: f = (x2, (1 - x1^2) x2), g = (0, -x1), q = 0, r = 0.05, U = [-1, 1].
+    hjb = HJBResidual(VAN_DER_POL, dt_k=0.1)
+    rng = np.random.default_rng(0)
+    obs = th.as_tensor(np.c_[rng.uniform(0, 11, 50), rng.uniform(-2, 2, (50, 2))])
+    t, x1, x2 = (obs[:, i].numpy() for i in range(3))
+    v_t, v_x1, v_x2 = np.cos(t) * x1**2, 2 * np.sin(t) * x1 + x2, x1
+    slope = -x1 * v_x2
+    u = np.clip(slope / (2 * 0.05), -1, 1)
+    expected = 0.1 * (v_t + v_x1 * x2 + v_x2 * (1 - x1**2) * x2 + slope * u - 0.05 * u**2)
+    residual = hjb(lambda o: th.sin(o[:, 0]) * o[:, 1] ** 2 + o[:, 1] * o[:, 2], obs)
+    np.testing.assert_allclose(residual.detach().numpy(), expected, rtol=1e-10, atol=1e-12)
+
+
+def test_hjb_term_is_its_weight_times_the_mean_squared_residual_and_has_gradients():
+    model, batch = filled_model(RBBNAF, hjb_weight=2.0)
+    without, _ = bellman_loss(model.q_net, model.q_net_target, batch, 1.0, "mse")
+    model.q_net.zero_grad()
+    with_hjb, _ = bellman_loss(model.q_net, model.q_net_target, batch, 1.0, "mse", hjb=model._hjb, hjb_weight=2.0)
+    residual = HJBResidual(VAN_DER_POL, model.policy.dt_k)(model.q_net.value, batch.observations)
+    th.testing.assert_close(with_hjb - without, 2.0 * residual.square().mean(), rtol=1e-5, atol=1e-9)
+    (with_hjb - without).backward()
+    assert model.q_net.mlp.weights[0].grad.abs().sum() > 0  # the residual trains V
+
+
+def test_hjb_needs_a_problem_and_a_diagonal_r():
+    with pytest.raises(ValueError, match="hjb_weight > 0 needs the problem"):
+        NAF("MlpPolicy", "Pendulum-v1", hjb_weight=1.0)
+    coupled = ControlAffineProblem(
+        name="coupled r",
+        horizon=1.0,
+        low=[-1.0, -1.0],
+        high=[1.0, 1.0],
+        initial_state=[0.0, 0.0],
+        drift=lambda t, x, ops: ops.stack([0.0, 0.0]),
+        control_matrix=lambda t, x, ops: ops.matrix([[1.0, 0.0], [0.0, 1.0]]),
+        control_cost=[[1.0, 0.5], [0.5, 1.0]],
+        terminal_reward=lambda x, ops: -(x[0] ** 2),
+    )
+    with pytest.raises(ValueError, match="diagonal control cost"):
+        HJBResidual(coupled, 0.1)
+    for weight in (-1.0, float("nan"), True):
+        with pytest.raises(ValueError, match="hjb_weight must be a finite number >= 0"):
+            RBBNAF("MlpPolicy", ENV_ID, hjb_weight=weight)
+
+
+# ------------------------------------------------------------------------------ clipped double V
+def test_twin_value_target_is_the_smaller_value_and_each_network_is_fitted():
+    model, batch = filled_model(BNAF, policy_kwargs=dict(n_value_networks=2))
+    q_net, target = model.q_net, model.q_net_target
+    with th.no_grad():
+        target.mlp.biases[-1][1] += 5.0  # the second target value network now always says more
+        first, second = (target.mlp(target.features(batch.next_observations))[k, :, 0] for k in (0, 1))
+        assert (second > first).all()
+        th.testing.assert_close(target.target_value(batch.next_observations), first)
+        target.mlp.biases[-1][1] -= 10.0  # and now always less
+        second = target.mlp(target.features(batch.next_observations))[1, :, 0]
+        th.testing.assert_close(target.target_value(batch.next_observations), second)
+    loss, parts = bellman_loss(q_net, target, batch, 1.0, "mse")
+    y = (batch.rewards + (1 - batch.dones) * second.unsqueeze(-1)).squeeze(-1)  # gamma = 1
+    advantage = q_net.head.advantage(q_net.head.unscale_actions(batch.actions), parts)
+    expected = F.mse_loss(parts.value + advantage, y) + F.mse_loss(parts.extra_values[0] + advantage, y)
+    th.testing.assert_close(loss, expected)
+    assert parts.extra_values.shape == (1, 64)
+
+
+def test_one_value_network_is_the_paper_and_the_option_survives_save_and_load(tmp_path):
+    model, _ = filled_model(GBBNAF, policy_kwargs=dict(n_value_networks=2))
+    assert model.q_net.mlp.num_nets == 2  # V and V2 (GB-BNAF has no other network)
+    model.save(tmp_path / "m.zip")
+    loaded = GBBNAF.load(tmp_path / "m.zip")
+    assert loaded.policy.n_value_networks == 2
+    obs = th.as_tensor(model.replay_buffer.sample(8).observations)
+    th.testing.assert_close(loaded.q_net_target.target_value(obs), model.q_net_target.target_value(obs))
+    assert BNAF("MlpPolicy", ENV_ID).q_net.mlp.num_nets == 3  # the default: V, centre, L
+    for bad in (0, 1.5, True):
+        with pytest.raises(ValueError, match="n_value_networks must be an integer >= 1"):
+            BNAF("MlpPolicy", ENV_ID, policy_kwargs=dict(n_value_networks=bad))
+
+
+# ---------------------------------------------------------------------------------- centre penalty
+@pytest.mark.parametrize("algo, policy_kwargs", [(BNAF, None), (RBBNAF, None), (GBBNAF, dict(create_graph=True))])
+def test_centre_penalty_is_the_mean_squared_distance_outside_u_in_half_ranges(algo, policy_kwargs):
+    model, batch = filled_model(algo, policy_kwargs=policy_kwargs, centre_penalty=0.5)
+    with th.no_grad():  # push some centres outside U = [-1, 1] (V's slope for GB-BNAF)
+        model.q_net.mlp.biases[-1].mul_(0).add_(3.0)
+        model.q_net.mlp.weights[-1].mul_(3.0)
+    without, parts = bellman_loss(model.q_net, model.q_net_target, batch, 1.0, "mse")
+    with_penalty, _ = bellman_loss(model.q_net, model.q_net_target, batch, 1.0, "mse", centre_penalty=0.5)
+    centre = parts.centre.detach().numpy()[:, 0]  # U = [-1, 1]: c = 0, s = 1
+    outside = np.maximum(np.abs(centre) - 1, 0)
+    assert (outside > 0).any()
+    np.testing.assert_allclose((with_penalty - without).item(), 0.5 * np.mean(outside**2), rtol=1e-5)
+    model.q_net.zero_grad()
+    (with_penalty - without).backward()
+    assert sum(p.grad.abs().sum() for p in model.q_net.parameters() if p.grad is not None) > 0
+
+
+def test_centre_penalty_errors():
+    with pytest.raises(ValueError, match="NAF's centre is squashed into U"):
+        NAF("MlpPolicy", ENV_ID, centre_penalty=1.0)
+    with pytest.raises(ValueError, match="create_graph=True"):
+        GBBNAF("MlpPolicy", ENV_ID, centre_penalty=1.0)
+    with pytest.raises(ValueError, match="centre_penalty must be a finite number >= 0"):
+        BNAF("MlpPolicy", ENV_ID, centre_penalty=-0.1)
+
+
+def test_options_train_under_torch_compile_with_the_eager_numbers():
+    # The compiled loss gets the penalty and the twin values as the eager one does (HJB: eager, with a warning).
+    losses = []
+    for compiled in (False, True):
+        model = BNAF(
+            "MlpPolicy",
+            ENV_ID,
+            seed=0,
+            learning_starts=64,
+            batch_size=64,
+            centre_penalty=1e-2,
+            torch_compile=compiled,
+            policy_kwargs=dict(n_value_networks=2),
+        )
+        model.learn(150)
+        losses.append(model.logger.name_to_value["train/loss"])
+    np.testing.assert_allclose(losses[0], losses[1], rtol=1e-3)
+    with pytest.warns(UserWarning, match="hjb_weight"):
+        RBBNAF("MlpPolicy", ENV_ID, hjb_weight=1.0, torch_compile=True)
+
+
+@pytest.mark.parametrize("policy_kwargs", [None, dict(n_value_networks=2)])
+def test_compiled_gradient_path_with_and_without_extra_values(policy_kwargs):
+    # The default compiled path (torch.func.grad) returns the parts as its auxiliary output.
+    model = BNAF(
+        "MlpPolicy", ENV_ID, seed=0, learning_starts=32, batch_size=32, torch_compile=True, policy_kwargs=policy_kwargs
+    )
+    model.learn(60)
+    assert model._loss_and_gradients is not None
+    assert (model._last_parts.extra_values is None) == (policy_kwargs is None)
+
+
+# ------------------------------------------------------------------------------ averaged acting policy
+def test_policy_acts_with_the_polyak_average_of_the_online_network(tmp_path):
+    model = BNAF("MlpPolicy", ENV_ID, seed=0, learning_starts=32, batch_size=32, policy_kwargs=dict(average_tau=0.2))
+    model.learn(40)  # fills the buffer (and trains 9 steps)
+    average = [p.detach().clone() for p in model.policy.q_net_average.parameters()]
+    for _ in range(5):
+        model.train(gradient_steps=1, batch_size=32)
+        average = [(1 - 0.2) * a + 0.2 * p.detach() for a, p in zip(average, model.q_net.parameters())]
+    for a, p in zip(average, model.policy.q_net_average.parameters()):
+        th.testing.assert_close(p, a, rtol=1e-5, atol=1e-7)
+    obs = model.replay_buffer.sample(8).observations
+    with th.no_grad():
+        expected = model.policy.q_net_average.greedy(obs)
+        assert not th.allclose(expected, model.q_net.greedy(obs))  # the online network would act otherwise
+    actions, _ = model.predict(obs.numpy(), deterministic=True)  # the numpy fast path acts with the average
+    np.testing.assert_allclose(actions, expected.numpy(), rtol=1e-5, atol=1e-6)
+    model.save(tmp_path / "m.zip")
+    loaded = BNAF.load(tmp_path / "m.zip")
+    np.testing.assert_allclose(loaded.predict(obs.numpy(), deterministic=True)[0], actions, rtol=1e-6)
+    assert BNAF("MlpPolicy", ENV_ID).policy.q_net_average is None  # off by default: the online network acts
+    gb = GBBNAF("MlpPolicy", ENV_ID, seed=0, learning_starts=32, batch_size=32, policy_kwargs=dict(average_tau=0.2))
+    gb.learn(40)  # GB-BNAF's greedy action is grad_x V of the averaged V
+    with th.enable_grad():
+        gb_expected = gb.policy.q_net_average.greedy(obs).detach().numpy()
+    np.testing.assert_allclose(gb.predict(obs.numpy(), deterministic=True)[0], np.clip(gb_expected, -1, 1), rtol=1e-5)
+    with pytest.raises(ValueError, match="average_tau must be in"):
+        BNAF("MlpPolicy", ENV_ID, policy_kwargs=dict(average_tau=0.0))
