@@ -202,7 +202,9 @@ def test_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert "J* = " in out and "Pendulum" in out
     assert png.exists()
     with pytest.raises(SystemExit):
-        optimal.main(["--env", PENDULUM, "--dt", "0.5", "--write"])  # only default settings are stored
+        # Values are stored per step dt, at the default integrator and sub-steps only (refused before solving).
+        optimal.main(["--env", PENDULUM, "--integrator", "euler", "--write"])
+    assert "--write stores values for the default integrator" in capsys.readouterr().err
 
 
 def test_cli_effort_flags(capsys: pytest.CaptureFixture[str]) -> None:
@@ -220,16 +222,16 @@ def test_resampled_controls_keep_the_times_and_a_start_is_refined():
     coarse = np.array([[1.0], [2.0], [3.0]])
     np.testing.assert_array_equal(resample_controls(coarse, 0.2, 6, 0.1)[:, 0], [1, 1, 2, 2, 3, 3])
     np.testing.assert_array_equal(resample_controls(np.repeat(coarse, 2, axis=0), 0.1, 3, 0.2)[:, 0], [1, 2, 3])
-    # A given start that is already the optimum (Theorem 3's problem from 1: u = -1/2) is kept.
+    # A given initial guess that is already the optimum (Theorem 3's problem from 1: u = -1/2) is kept.
     from theorem3 import THEOREM3
 
     from sb3_bnaf import register_problem
 
     register_problem("sb3_bnaf_tests/StartsTheorem3-v0", THEOREM3, initial_state=[1.0])
-    solution = solve("sb3_bnaf_tests/StartsTheorem3-v0", starts=[np.full((10, 1), -0.5)], dp_points=21)
-    assert solution.value == pytest.approx(-0.5, abs=1e-9) and "1 given start(s)" in solution.method
-    with pytest.raises(ValueError, match="starts: each must have shape"):
-        solve("sb3_bnaf_tests/StartsTheorem3-v0", starts=[np.zeros((3, 1))], dp_points=21)
+    solution = solve("sb3_bnaf_tests/StartsTheorem3-v0", initial_guesses=[np.full((10, 1), -0.5)], dp_points=21)
+    assert solution.value == pytest.approx(-0.5, abs=1e-9) and "1 given initial guess(es)" in solution.method
+    with pytest.raises(ValueError, match="initial_guesses: each must have shape"):
+        solve("sb3_bnaf_tests/StartsTheorem3-v0", initial_guesses=[np.zeros((3, 1))], dp_points=21)
 
 
 def test_stored_values_at_other_steps():

@@ -64,13 +64,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         effort["max_iter"] = args.max_iter
     total = 0.0
     for env_id in env_ids:
-        starts = []
+        guesses = []
         if args.start_from_dt is not None:
             coarse = solve(env_id, seed=args.seed, verbose=not args.quiet, **{**env_kwargs, "dt": args.start_from_dt})
             base = gym.make(env_id, **env_kwargs).unwrapped
-            starts.append(resample_controls(coarse.controls, coarse.dt, base.num_steps, base.dt_k))
+            guesses.append(resample_controls(coarse.controls, coarse.dt, base.num_steps, base.dt_k))
         solution = solve(
-            env_id, thorough=args.thorough, seed=args.seed, verbose=not args.quiet, starts=starts, **effort, **env_kwargs
+            env_id,
+            thorough=args.thorough,
+            seed=args.seed,
+            verbose=not args.quiet,
+            initial_guesses=guesses,
+            **effort,
+            **env_kwargs,
         )
         total += solution.solve_time
         line = f"{solution.problem_name} ({env_id}): J* = {solution.value:.8f}  (k = {solution.num_steps}"

@@ -158,7 +158,7 @@ def solve(
     max_iter: int | None = None,
     seed: int = 0,
     verbose: bool = False,
-    starts: Sequence[np.ndarray] = (),
+    initial_guesses: Sequence[np.ndarray] = (),
     **env_kwargs: Any,
 ) -> OptimalSolution:
     """The best control sequence of an environment's discretised problem, and J*.
@@ -199,7 +199,7 @@ def solve(
         Seed of the random starts (the result is deterministic given the seed).
     verbose:
         Show progress bars (tqdm, on stderr).
-    starts:
+    initial_guesses:
         More control sequences, each ``(k, m)``, refined fully beside the global stage's (e.g. a
         coarser step's optimum with each control repeated, for a finer Δt).
     **env_kwargs:
@@ -279,13 +279,13 @@ def solve(
         history["multistart_refined"] = value
         fully = min(keep, refined)
         descriptions.append(f"{num_starts} structured starts, the best {refined} refined briefly, {fully} of them fully")
-    for start in starts:
-        start = np.asarray(start, dtype=np.float64)
-        if start.shape != (disc.k, disc.m):
-            raise ValueError(f"starts: each must have shape (k, m) = ({disc.k}, {disc.m}), got {start.shape}")
-        candidates.append(refine(disc, start, max_iter))
-    if len(starts):
-        descriptions.append(f"{len(starts)} given start(s) refined fully")
+    for guess in initial_guesses:
+        guess = np.asarray(guess, dtype=np.float64)
+        if guess.shape != (disc.k, disc.m):
+            raise ValueError(f"initial_guesses: each must have shape (k, m) = ({disc.k}, {disc.m}), got {guess.shape}")
+        candidates.append(refine(disc, guess, max_iter))
+    if len(initial_guesses):
+        descriptions.append(f"{len(initial_guesses)} given initial guess(es) refined fully")
     value, controls = max(candidates, key=lambda item: item[0])
     value, states = disc.simulate(controls)  # the reported value: the env's arithmetic, once more
     history["evaluations"] = float(disc.evaluations)
