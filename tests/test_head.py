@@ -282,3 +282,20 @@ def test_the_former_name_dt_of_dt_k_still_works_with_a_warning():
     assert model.policy.dt_k == 0.05 and "dt" not in model.policy._get_constructor_parameters()
     with pytest.raises(ValueError, match="former name of dt_k"):
         RBBNAF("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(control_cost=0.02, dt=0.05, dt_k=0.1))
+
+
+def test_a_model_saved_with_the_former_name_dt_loads_once_with_a_warning(tmp_path):
+    import warnings
+
+    from sb3_bnaf import RBBNAF
+
+    model = RBBNAF("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(control_cost=0.02, dt_k=0.05))
+    model.policy_kwargs = {key: value for key, value in model.policy_kwargs.items() if key != "dt_k"} | {"dt": 0.05}
+    model.save(tmp_path / "old.zip")  # as a model saved before the rename
+    with pytest.warns(FutureWarning, match="now called 'dt_k'"):
+        loaded = RBBNAF.load(tmp_path / "old.zip")
+    assert loaded.policy.dt_k == 0.05 and "dt" not in loaded.policy_kwargs
+    loaded.save(tmp_path / "new.zip")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", FutureWarning)
+        assert RBBNAF.load(tmp_path / "new.zip").policy.dt_k == 0.05  # saved again: the new name, no warning

@@ -93,6 +93,22 @@ def test_hjb_needs_a_problem_and_a_diagonal_r():
     for weight in (-1.0, float("nan"), True):
         with pytest.raises(ValueError, match="hjb_weight must be a finite number >= 0"):
             RBBNAF("MlpPolicy", ENV_ID, hjb_weight=weight)
+    for dt_k in (0.0, -0.1, float("inf"), True):
+        with pytest.raises(ValueError, match=r"dt_k \(the environment step\) must be a finite number > 0"):
+            HJBResidual(VAN_DER_POL, dt_k)
+
+
+def test_hjb_refuses_a_discount_and_normalised_observations_or_rewards():
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    with pytest.raises(ValueError, match="hjb_weight > 0 needs gamma = 1"):
+        BNAF("MlpPolicy", ENV_ID, hjb_weight=1.0, gamma=0.99)
+    for norm_obs, norm_reward, match in ((True, False, "must be the raw"), (False, True, "do not normalise rewards")):
+        env = VecNormalize(make_vec_env(ENV_ID), norm_obs=norm_obs, norm_reward=norm_reward)
+        with pytest.raises(ValueError, match=match):
+            BNAF("MlpPolicy", env, hjb_weight=1.0)
+        BNAF("MlpPolicy", env)  # the paper's BNAF reads no model: normalising is the user's choice
 
 
 # ------------------------------------------------------------------------------ clipped double V
@@ -213,5 +229,21 @@ def test_policy_acts_with_the_polyak_average_of_the_online_network(tmp_path):
     with th.enable_grad():
         gb_expected = gb.policy.q_net_average.greedy(obs).detach().numpy()
     np.testing.assert_allclose(gb.predict(obs.numpy(), deterministic=True)[0], np.clip(gb_expected, -1, 1), rtol=1e-5)
-    with pytest.raises(ValueError, match="average_tau must be in"):
-        BNAF("MlpPolicy", ENV_ID, policy_kwargs=dict(average_tau=0.0))
+    for bad in (0.0, 1.5, True, "0.1"):
+        with pytest.raises(ValueError, match="average_tau must be in"):
+            BNAF("MlpPolicy", ENV_ID, policy_kwargs=dict(average_tau=bad))
+    assert BNAF("MlpPolicy", ENV_ID, policy_kwargs=dict(average_tau=np.float32(0.5))).policy.average_tau == 0.5
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(n_steps=0), "n_steps must be an integer >= 1"),
+        (dict(n_steps=2.5), "n_steps must be an integer >= 1"),
+        (dict(n_steps=True), "n_steps must be an integer >= 1"),
+        (dict(n_steps=3, optimize_memory_usage=True), "n_steps > 1 needs optimize_memory_usage=False"),
+    ],
+)
+def test_n_steps_errors(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        BNAF("MlpPolicy", ENV_ID, **kwargs)

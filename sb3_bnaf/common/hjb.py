@@ -7,7 +7,8 @@ For problem (6)-(8), the optimal value V(t, x) solves
     \qquad V(T, x) = \sigma(x).
 
 For a diagonal r and a box U the maximiser is exact and coordinatewise,
-:math:`u = \mathrm{clip}_U(\tfrac12 r^{-1} g^T \nabla_x V)`: the greedy action of GB-BNAF (§5.3). A
+:math:`u = \mathrm{clip}_U(\tfrac12 r^{-1} g^T \nabla_x V)`: the greedy action of GB-BNAF (§5.3) with
+``squash="clip"``. A
 term :math:`\lambda\, \mathrm{mean}\,(\Delta t_k\, R)^2` beside the Bellman loss asks the learned V to
 satisfy the equation at the replayed states, so that its gradient, and with it GB-BNAF's centre,
 is the optimal one (the Bellman loss alone fits V's values, not its slope). ``Δt_k R`` is in the
@@ -16,6 +17,7 @@ units of one step's reward, the same as the Bellman residual.
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Callable
 from typing import Any
 
@@ -42,6 +44,8 @@ class HJBResidual(nn.Module):
                 raise ValueError(
                     f"the HJB residual needs the problem's f, g, q, r and box U; {type(problem).__name__} has no {name!r}"
                 )
+        if isinstance(dt_k, bool) or not (isinstance(dt_k, numbers.Real) and np.isfinite(dt_k) and dt_k > 0):
+            raise ValueError(f"dt_k (the environment step) must be a finite number > 0, got {dt_k!r}")
         self.problem = problem
         self.dt_k = float(dt_k)
         r = np.asarray(problem.r(0.0, problem.initial_state[None, :]), dtype=np.float64)[0]

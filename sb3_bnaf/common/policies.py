@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import numbers
 import warnings
 from typing import Any, ClassVar
 
@@ -260,7 +261,9 @@ class QuadraticPolicy(BasePolicy):
         ):
             raise ValueError(f"n_value_networks must be an integer >= 1, got {n_value_networks!r}")
         self.n_value_networks = int(n_value_networks)
-        if average_tau is not None and not (isinstance(average_tau, (float, int)) and 0 < average_tau <= 1):
+        if average_tau is not None and (
+            isinstance(average_tau, bool) or not (isinstance(average_tau, numbers.Real) and 0 < average_tau <= 1)
+        ):
             raise ValueError(f"average_tau must be in (0, 1] or None, got {average_tau!r}")
         self.average_tau = None if average_tau is None else float(average_tau)
         self.activation_fn = activation_fn

@@ -230,6 +230,17 @@ class NAF(OffPolicyAlgorithm):
         for name, weight in (("centre_penalty", centre_penalty), ("hjb_weight", hjb_weight)):
             if isinstance(weight, bool) or not (isinstance(weight, numbers.Real) and np.isfinite(weight) and weight >= 0):
                 raise ValueError(f"{name} must be a finite number >= 0 (0: off), got {weight!r}")
+        if isinstance(n_steps, bool) or not (isinstance(n_steps, (int, np.integer)) and n_steps >= 1):
+            raise ValueError(f"n_steps must be an integer >= 1 (1: the paper's one-step target), got {n_steps!r}")
+        if n_steps > 1 and optimize_memory_usage:
+            raise ValueError(
+                "n_steps > 1 needs optimize_memory_usage=False (SB3's n-step replay buffer has no memory-saving mode)"
+            )
+        if hjb_weight and gamma != 1:
+            raise ValueError(
+                f"hjb_weight > 0 needs gamma = 1: the residual is the undiscounted HJB equation of the finite-horizon "
+                f"problem, got gamma={gamma!r}"
+            )
         if learning_starts is None:
             learning_starts = int(batch_size)
         super().__init__(
@@ -275,6 +286,14 @@ class NAF(OffPolicyAlgorithm):
         return OffPolicyAlgorithm._wrap_env(env, verbose, monitor_wrapper)
 
     def _setup_model(self) -> None:
+        if "dt" in self.policy_kwargs:
+            # A model saved before dt was renamed dt_k: translated once here (saved again, it has dt_k).
+            kwargs = dict(self.policy_kwargs)
+            dt = kwargs.pop("dt")
+            if kwargs.setdefault("dt_k", dt) != dt:
+                raise ValueError(f"dt is the former name of dt_k: give one of them, got dt={dt!r} and dt_k={kwargs['dt_k']!r}")
+            warnings.warn("policy_kwargs 'dt' is now called 'dt_k' (the environment step Δt_k)", FutureWarning, stacklevel=2)
+            self.policy_kwargs = kwargs
         # Here, not in __init__, so that load() of a model saved with torch_compile=True checks too.
         compiles = self.torch_compile and self.policy_class.centre_from != "gradient"  # GB-BNAF: eager (see below)
         if compiles and self.device.type == "cpu" and shutil.which(os.environ.get("CXX", "g++")) is None:
@@ -321,6 +340,7 @@ class NAF(OffPolicyAlgorithm):
         # Running statistics (batch norm in a features extractor) are copied to the target, as in TD3.
         self._batch_norm_stats = get_parameters_by_name(self.q_net, ["running_"])
         self._batch_norm_stats_target = get_parameters_by_name(self.q_net_target, ["running_"])
+        self._batch_norm_stats_average = [] if average is None else get_parameters_by_name(average, ["running_"])
 
     def _check_options(self) -> None:
         """The options beyond the paper need what they act on: a clear error where it is missing."""
@@ -340,7 +360,7 @@ class NAF(OffPolicyAlgorithm):
         policy = self.policy
         if policy.problem is None or policy.dt_k is None or not policy.time_in_observation:
             raise ValueError(
-                "hjb_weight > 0 needs the problem (f, g, q, r), its step dt and observations [t, x]: use an environment "
+                "hjb_weight > 0 needs the problem (f, g, q, r), its step dt_k and observations [t, x]: use an environment "
                 "that exposes `problem` and `dt_k` (the sb3_bnaf/... environments) or pass policy_kwargs problem= and dt_k="
             )
         return HJBResidual(policy.problem, policy.dt_k).to(self.device)
@@ -350,7 +370,12 @@ class NAF(OffPolicyAlgorithm):
         if self.env is None:
             return  # loading: the saved policy_kwargs already hold them
         self.policy_kwargs = dict(self.policy_kwargs)  # SB3 keeps the caller's dict: do not fill theirs in
-        reads_model = self.policy_class.precision_from == "control_cost" or self.policy_class.centre_from == "gradient"
+        # The HJB term evaluates f, g, q, r at the observation and compares V with the raw rewards, as RB/GB do.
+        reads_model = (
+            self.policy_class.precision_from == "control_cost"
+            or self.policy_class.centre_from == "gradient"
+            or self.hjb_weight > 0
+        )
         normalize = self._vec_normalize_env
         if reads_model and normalize is not None and normalize.norm_obs:
             raise ValueError(
@@ -367,7 +392,7 @@ class NAF(OffPolicyAlgorithm):
             )
         if "problem" not in self.policy_kwargs and self.env.has_attr("problem"):
             self.policy_kwargs["problem"] = self.env.get_attr("problem", [0])[0]
-        if "dt_k" not in self.policy_kwargs and "dt" not in self.policy_kwargs and self.env.has_attr("dt_k"):
+        if "dt_k" not in self.policy_kwargs and self.env.has_attr("dt_k"):
             self.policy_kwargs["dt_k"] = self.env.get_attr("dt_k", [0])[0]
 
     def train(self, gradient_steps: int, batch_size: int = 128) -> None:
@@ -403,6 +428,8 @@ class NAF(OffPolicyAlgorithm):
                     th._foreach_lerp_(self._average_params, self._params, self.policy.average_tau)
             if self._batch_norm_stats:  # none in the default networks: no call on the hot path
                 polyak_update(self._batch_norm_stats, self._batch_norm_stats_target, 1.0)
+                if self._batch_norm_stats_average:
+                    polyak_update(self._batch_norm_stats, self._batch_norm_stats_average, 1.0)
             losses.append(loss.detach())
         self._n_updates += gradient_steps
         # Kept for the head statistics, which are only computed when the logs are written.
