@@ -15,6 +15,7 @@ benchmark's CSV (the same settings) where the sweep has no file for it. J*(Δt) 
 from __future__ import annotations
 
 import argparse
+import functools
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -26,6 +27,7 @@ from sb3_bnaf.common.plotting import save_figure
 DEFAULT_DT = 0.1
 
 
+@functools.cache
 def optimum(env_id: str, dt: float) -> tuple[float, str]:
     """J*(Δt) and where it came from."""
     from sb3_bnaf.optimal import reference_value, solve

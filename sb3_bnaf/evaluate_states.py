@@ -132,8 +132,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     states_group.add_argument("--random", type=int, default=None, metavar="N", help="N random states")
     parser.add_argument("--box-fraction", type=float, default=0.5)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--dp-points", type=int, default=201)
-    parser.add_argument("--max-iter", type=int, default=100, help="L-BFGS-B iterations refining each state's DP rollout")
+    parser.add_argument("--dp-points", type=int, default=None, help="points per dimension of the one DP grid (n <= 2; 201)")
+    parser.add_argument(
+        "--max-iter",
+        type=int,
+        default=None,
+        help="L-BFGS-B iterations refining each state's DP rollout (default 100; with a solve per state, solve()'s own)",
+    )
     parser.add_argument(
         "--solve-per-state",
         action="store_true",
@@ -158,13 +163,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     reference = solve(args.env)
     z = np.asarray(base.initial_state, dtype=np.float64)
     states = state_set(z, reference.states, args.box_fraction, args.grid, args.random, args.seed)
-    if base.problem.n > 2 or args.solve_per_state:
+    per_state = base.problem.n > 2 or args.solve_per_state
+    if per_state:
         print(f"n = {base.problem.n}: one solve() per state for {len(states)} states (minutes each on 2 cores)")
+    # The one DP's rollouts start near their optima: 100 iterations refine them (a full solve takes its own).
+    max_iter = args.max_iter if per_state or args.max_iter is not None else 100
     optima = optimal_values(
         args.env,
         states,
         dp_points=args.dp_points,
-        max_iter=args.max_iter,
+        max_iter=max_iter,
         seed=args.seed,
         verbose=True,
         per_state=args.solve_per_state,
@@ -206,7 +214,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"{np.round(np.maximum(np.abs(reference.states - z).max(axis=0), MIN_SPAN), 4).tolist()} "
         f"({'a ' + str(args.grid) + '-point grid per component' if args.grid else str(args.random) + ' random states'}). "
         f"J*(z'): {optima.method}"
-        + ("" if args.solve_per_state or z.size > 2 else f" ({args.max_iter} iterations each)")
+        + ("" if per_state else f" ({max_iter} iterations each)")
         + f". Target gap {target}."
         + (
             f" At z itself the solve gives {solved_at_z:.5f} against the full solve's {reference.value:.5f}."

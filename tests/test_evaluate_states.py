@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 
+import gymnasium as gym
 import numpy as np
 import pytest
 from theorem3 import THEOREM3
@@ -45,6 +46,17 @@ def test_state_set_box_grid_and_random():
         state_set(z, path, 0.5, grid=1, random=None, seed=0)
 
 
+def greedy_return_from(model: BNAF, x: float) -> float:
+    env = gym.make(ENV_ID, initial_state=[x])
+    obs, _ = env.reset()
+    total, done = 0.0, False
+    while not done:
+        obs, reward, terminated, truncated, _ = env.step(model.predict(obs, deterministic=True)[0])
+        total, done = total + float(reward), terminated or truncated
+    env.close()
+    return total
+
+
 def test_command_against_closed_form_optima(tmp_path):
     model = BNAF("MlpPolicy", ENV_ID, seed=0, learning_starts=32, batch_size=32)
     model.learn(200)
@@ -60,7 +72,9 @@ def test_command_against_closed_form_optima(tmp_path):
         x = float(row["x1"])
         assert float(row["optimum"]) == pytest.approx(-(x**2) / 2, abs=1e-6)
         assert float(row["open_loop"]) == pytest.approx(-0.25 - (x - 0.5) ** 2, abs=1e-9)
-        assert float(row["policy"]) <= float(row["optimum"]) + 1e-9  # nothing beats the optimum
+        # The policy's return is its own greedy episode from x, and nothing beats the closed-form optimum.
+        assert float(row["policy"]) == pytest.approx(greedy_return_from(model, x), abs=1e-6)
+        assert float(row["policy"]) <= -(x**2) / 2 + 1e-9
     summary = (out / "summary.md").read_text()
     assert "| open loop (the optimal controls from z) | " in summary and "share within the target" in summary
 

@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import contextlib
 import math
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 
+import gymnasium as gym
 import numpy as np
 import torch as th
 
@@ -75,6 +76,19 @@ class Discretised:
         self.evaluations = 0
 
     # ------------------------------------------------------------------ exact (env) arithmetic
+
+    @classmethod
+    def from_env(cls, env: gym.Env, initial_state: Sequence[float] | np.ndarray | None = None) -> Discretised:
+        """The discretised problem an environment runs (its step, integrator, sub-steps), from ``initial_state`` (z)."""
+        base = env.unwrapped
+        for attribute in ("problem", "dt_k", "num_steps", "integrator", "substeps", "initial_state"):
+            if not hasattr(base, attribute):
+                raise TypeError(
+                    f"needs a ControlProblemEnv (its unwrapped env lacks {attribute!r}), got {type(base).__name__}"
+                )
+        z = base.initial_state if initial_state is None else np.asarray(initial_state, dtype=np.float64)
+        return cls(base.problem, base.dt_k, base.num_steps, base.integrator, base.substeps, z)
+
     def clip(self, controls: np.ndarray) -> np.ndarray:
         """Controls of shape ``(k, m)``, clipped to the box as the environment clips actions."""
         controls = np.asarray(controls, dtype=np.float64).reshape(self.k, self.m)

@@ -19,7 +19,7 @@ from tqdm.auto import tqdm
 from sb3_bnaf.optimal.discretised import Discretised
 from sb3_bnaf.optimal.multistart import structured_starts
 
-__all__ = ["dp_stage", "is_autonomous"]
+__all__ = ["control_levels", "dp_rollouts", "dp_stage", "is_autonomous"]
 
 
 def _multilinear(axes: Sequence[np.ndarray], points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -199,6 +199,86 @@ def _zoom_bounds(bounds: np.ndarray, states: np.ndarray, spacing: np.ndarray) ->
     return np.stack([np.maximum(bounds[:, 0], lo - margin), np.minimum(bounds[:, 1], hi + margin)], axis=-1)
 
 
+def control_levels(disc: Discretised, dp_controls: int) -> int:
+    """Control levels per component for about ``dp_controls`` controls in all (m = 1: exactly that many)."""
+    return dp_controls if disc.m == 1 else max(3, round(dp_controls ** (1 / disc.m)))
+
+
+def dp_rollouts(
+    discs: Sequence[Discretised],
+    points: int,
+    levels: int,
+    rng: np.random.Generator,
+    verbose: bool,
+    dp_substeps: int | None,
+    zoom: bool = True,
+) -> tuple[list[list[np.ndarray]], str]:
+    """Rollouts of DP policies from the initial states of ``discs`` (one problem, one step), on one shared grid.
+
+    The box is fitted on coarse grids until every state's greedy path stays inside, then (``zoom``)
+    narrowed to where those paths go, then the fine grid is solved (grown again if a path reaches
+    its edge). Returns, per state, the rollouts of the grids that fitted (the fine grid's first),
+    and a description.
+    """
+    disc = discs[0]
+    if disc.n > 3:
+        raise ValueError(f"dynamic programming is offered for n <= 3 only, {disc.problem.name} has n = {disc.n}")
+    # The DP only has to find the right basin (the refinement uses the exact dynamics), so by
+    # default its transition table uses two RK4 sub-steps: five times cheaper than ten, and
+    # close enough at dt = 0.1.
+    substeps = min(disc.substeps, 2) if dp_substeps is None else int(dp_substeps)
+    boxes = np.stack([_explore_bounds(d, rng) for d in discs])
+    bounds = np.stack([boxes[:, :, 0].min(axis=0), boxes[:, :, 1].max(axis=0)], axis=-1)
+    autonomous = is_autonomous(disc, bounds, rng)
+    if not autonomous and dp_substeps is None:
+        substeps = 1  # a time-dependent problem needs a transition table per step
+    coarse_points = max(21, points // 4 + 1)
+    coarse_controls = _control_set(disc, max(5, levels // 2 + 1))
+    fine_controls = _control_set(disc, levels)
+    # The greedy rollout chooses among more controls than the DP (its cost is one state per step).
+    rollout_controls = _control_set(disc, 4 * (levels - 1) + 1) if disc.m == 1 else fine_controls
+    rollouts: list[list[np.ndarray]] = [[] for _ in discs]
+
+    def on_grid(grid: _ValueGrid, margin: np.ndarray) -> tuple[list[np.ndarray], list[np.ndarray], bool]:
+        nonlocal bounds
+        controls = [_greedy_rollout(d, grid, rollout_controls) for d in discs]
+        paths = [d.simulate(c)[1] for d, c in zip(discs, controls)]
+        grown = False
+        for path in paths:
+            bounds, grew = _grow_bounds(bounds, path, margin)
+            grown = grown or grew
+        return controls, paths, grown
+
+    for round_ in range(8):  # fit the box on a coarse grid: the optimal paths must stay inside
+        label = f"DP box {round_}"
+        grid = _value_iteration(disc, bounds, coarse_points, coarse_controls, substeps, autonomous, verbose, label)
+        controls, paths, grown = on_grid(grid, grid.spacing)
+        if not grown:
+            for own, rollout in zip(rollouts, controls):
+                own.append(rollout)
+            break
+    if zoom:
+        # Zoom in on the coarse optima: the fine grid then resolves the region the optimal paths
+        # live in (often a small part of where simple controls go). A fine rollout that reaches
+        # the edge of the zoomed box grows it again below.
+        zoomed = np.stack([_zoom_bounds(bounds, path, grid.spacing) for path in paths])
+        bounds = np.stack([zoomed[:, :, 0].min(axis=0), zoomed[:, :, 1].max(axis=0)], axis=-1)
+    for _ in range(3):
+        grid = _value_iteration(disc, bounds, points, fine_controls, substeps, autonomous, verbose, f"DP {points}^{disc.n}")
+        # Only a rollout that (nearly) touches the box is suspect: the coarse rounds left two
+        # coarse cells of margin, so this rarely repeats.
+        controls, paths, grown = on_grid(grid, grid.spacing / 2)
+        for own, rollout in zip(rollouts, controls):
+            own.append(rollout)
+        if not grown:
+            break
+    for own in rollouts:
+        own.reverse()  # the fine grid's rollout first
+    box = " x ".join(f"[{lo:.3g}, {hi:.3g}]" for lo, hi in bounds)
+    method = f"DP {points}^{disc.n} grid on {box}, {fine_controls.shape[0]} controls, greedy rollout"
+    return rollouts, method
+
+
 def dp_stage(
     disc: Discretised,
     points: int,
@@ -208,48 +288,6 @@ def dp_stage(
     dp_substeps: int | None,
     zoom: bool = True,
 ) -> tuple[list[np.ndarray], str]:
-    """Rollouts of DP policies (coarse grids while fitting the box, then the fine grid)."""
-    if disc.n > 3:
-        raise ValueError(f"dynamic programming is offered for n <= 3 only, {disc.problem.name} has n = {disc.n}")
-    # The DP only has to find the right basin (the refinement uses the exact dynamics), so by
-    # default its transition table uses two RK4 sub-steps: five times cheaper than ten, and
-    # close enough at dt = 0.1.
-    substeps = min(disc.substeps, 2) if dp_substeps is None else int(dp_substeps)
-    bounds = _explore_bounds(disc, rng)
-    autonomous = is_autonomous(disc, bounds, rng)
-    if not autonomous and dp_substeps is None:
-        substeps = 1  # a time-dependent problem needs a transition table per step
-    coarse_points = max(21, points // 4 + 1)
-    coarse_controls = _control_set(disc, max(5, levels // 2 + 1))
-    fine_controls = _control_set(disc, levels)
-    # The greedy rollout chooses among more controls than the DP (its cost is one state per step).
-    rollout_controls = _control_set(disc, 4 * (levels - 1) + 1) if disc.m == 1 else fine_controls
-    rollouts: list[np.ndarray] = []
-    for round_ in range(8):  # fit the box on a coarse grid: the optimal path must stay inside
-        label = f"DP box {round_}"
-        grid = _value_iteration(disc, bounds, coarse_points, coarse_controls, substeps, autonomous, verbose, label)
-        controls = _greedy_rollout(disc, grid, rollout_controls)
-        _, states = disc.simulate(controls)
-        bounds, grown = _grow_bounds(bounds, states, grid.spacing)
-        if not grown:
-            rollouts.append(controls)
-            break
-    if zoom:
-        # Zoom in on the coarse optimum: the fine grid then resolves the region the optimal path
-        # lives in (often a small part of where simple controls go). A fine rollout that reaches
-        # the edge of the zoomed box grows it again below.
-        bounds = _zoom_bounds(bounds, states, grid.spacing)
-    for _ in range(3):
-        grid = _value_iteration(disc, bounds, points, fine_controls, substeps, autonomous, verbose, f"DP {points}^{disc.n}")
-        controls = _greedy_rollout(disc, grid, rollout_controls)
-        _, states = disc.simulate(controls)
-        rollouts.append(controls)
-        # Only a rollout that (nearly) touches the box is suspect: the coarse rounds left two
-        # coarse cells of margin, so this rarely repeats.
-        bounds, grown = _grow_bounds(bounds, states, grid.spacing / 2)
-        if not grown:
-            break
-    rollouts.reverse()  # the fine grid's rollout first
-    box = " x ".join(f"[{lo:.3g}, {hi:.3g}]" for lo, hi in bounds)
-    method = f"DP {points}^{disc.n} grid on {box}, {fine_controls.shape[0]} controls, greedy rollout"
-    return rollouts, method
+    """Rollouts of DP policies from z (coarse grids while fitting the box, then the fine grid)."""
+    rollouts, method = dp_rollouts([disc], points, levels, rng, verbose, dp_substeps, zoom)
+    return rollouts[0], method

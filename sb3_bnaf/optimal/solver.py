@@ -19,7 +19,7 @@ from tqdm.auto import tqdm
 
 import sb3_bnaf  # noqa: F401  (registers the paper's environments)
 from sb3_bnaf.optimal.discretised import Discretised
-from sb3_bnaf.optimal.dynamic_programming import dp_stage
+from sb3_bnaf.optimal.dynamic_programming import control_levels, dp_stage
 from sb3_bnaf.optimal.local import refine, refine_many
 from sb3_bnaf.optimal.multistart import distinct_best, multistart_stage
 from sb3_bnaf.problems.problem import ControlAffineProblem
@@ -217,15 +217,15 @@ def solve(
     if method not in methods:
         raise ValueError(f"method must be one of {methods}, got {method!r}")
     made, env_id, kwargs = _make_env(env, env_kwargs)
-    base = made.unwrapped
-    for attribute in ("problem", "dt_k", "num_steps", "integrator", "substeps", "initial_state"):
-        if not hasattr(base, attribute):
-            raise TypeError(
-                f"solve() needs a ControlProblemEnv (its unwrapped env lacks {attribute!r}), got {type(base).__name__}"
-            )
-    disc = Discretised(base.problem, base.dt_k, base.num_steps, base.integrator, base.substeps, base.initial_state)
-    if isinstance(env, str):
-        made.close()
+    try:
+        disc = Discretised.from_env(made)
+    finally:
+        if isinstance(env, str):
+            made.close()
+    guesses = [np.asarray(guess, dtype=np.float64) for guess in initial_guesses]
+    for guess in guesses:  # checked before the global stage's minutes
+        if guess.shape != (disc.k, disc.m):
+            raise ValueError(f"initial_guesses: each must have shape (k, m) = ({disc.k}, {disc.m}), got {guess.shape}")
     settings = _THOROUGH if thorough else _DEFAULT
     if dp_points is None:
         dp_points = settings.dp_points
@@ -238,7 +238,7 @@ def solve(
     if method == "auto":
         method = "dp" if disc.n <= 2 else "multistart"
     rng = np.random.default_rng(seed)
-    levels = dp_controls if disc.m == 1 else max(3, round(dp_controls ** (1 / disc.m)))
+    levels = control_levels(disc, dp_controls)
     history: dict[str, float] = {}
     candidates: list[tuple[float, np.ndarray]] = []
     descriptions = []
@@ -279,13 +279,9 @@ def solve(
         history["multistart_refined"] = value
         fully = min(keep, refined)
         descriptions.append(f"{num_starts} structured starts, the best {refined} refined briefly, {fully} of them fully")
-    for guess in initial_guesses:
-        guess = np.asarray(guess, dtype=np.float64)
-        if guess.shape != (disc.k, disc.m):
-            raise ValueError(f"initial_guesses: each must have shape (k, m) = ({disc.k}, {disc.m}), got {guess.shape}")
-        candidates.append(refine(disc, guess, max_iter))
-    if len(initial_guesses):
-        descriptions.append(f"{len(initial_guesses)} given initial guess(es) refined fully")
+    candidates.extend(refine(disc, guess, max_iter) for guess in guesses)
+    if guesses:
+        descriptions.append(f"{len(guesses)} given initial guess(es) refined fully")
     value, controls = max(candidates, key=lambda item: item[0])
     value, states = disc.simulate(controls)  # the reported value: the env's arithmetic, once more
     history["evaluations"] = float(disc.evaluations)
