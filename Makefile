@@ -4,8 +4,16 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 # Pinned here (not in setup.cfg) so that pip takes the CPU build and no multi-GB CUDA wheel.
 TORCH_PIN ?= torch==2.13.0
+# The oldest torch the package supports (setup.cfg's floor, stable-baselines3 2.9's own): its tests run in
+# a second venv. No CPU-only build of it is on PyPI, so this is a CUDA build (about 3 GB, run on the CPU).
+OLDEST_TORCH ?= torch==2.8.0
+OLDEST_VENV ?= .venv-oldest-torch
+# The tests of the code that touches torch (the head, the training step and its compiled paths, the
+# options, the problems' torch arithmetic); the learning tests' thresholds were measured on TORCH_PIN.
+OLDEST_TORCH_TESTS ?= tests/test_head.py tests/test_fast_path.py tests/test_algorithms.py tests/test_options.py \
+	tests/test_problems.py tests/test_noise.py
 
-.PHONY: install test lint train benchmark benchmark-report clean
+.PHONY: install test lint train benchmark benchmark-report clean install-oldest-torch test-oldest-torch
 
 install: $(VENV)/.installed
 
@@ -15,6 +23,20 @@ $(VENV)/.installed: setup.cfg pyproject.toml
 	$(PY) -m pip install --quiet "$(TORCH_PIN)"
 	$(PY) -m pip install --quiet -e ".[tests]"
 	touch $@
+
+install-oldest-torch: $(OLDEST_VENV)/.installed
+
+$(OLDEST_VENV)/.installed: setup.cfg pyproject.toml
+	$(PYTHON) -m venv $(OLDEST_VENV)
+	$(OLDEST_VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(OLDEST_VENV)/bin/python -m pip install --quiet "$(OLDEST_TORCH)"
+	$(OLDEST_VENV)/bin/python -m pip install --quiet -e ".[tests]" "$(OLDEST_TORCH)"
+	touch $@
+
+# The oldest supported torch: the torch-facing tests in a second venv.
+test-oldest-torch: install-oldest-torch
+	$(OLDEST_VENV)/bin/python -c "import torch; print('oldest supported torch:', torch.__version__)"
+	$(OLDEST_VENV)/bin/python -m pytest -q -p no:cacheprovider $(OLDEST_TORCH_TESTS)
 
 lint: install
 	$(PY) -m ruff check sb3_bnaf tests benchmarks examples
@@ -32,5 +54,5 @@ benchmark-report: install
 	$(PY) -m sb3_bnaf.benchmark report --readme README.md
 
 clean:
-	rm -rf $(VENV) build dist *.egg-info .pytest_cache .ruff_cache logs
+	rm -rf $(VENV) $(OLDEST_VENV) build dist *.egg-info .pytest_cache .ruff_cache logs
 	find . -name __pycache__ -type d -prune -exec rm -rf {} +

@@ -188,12 +188,13 @@ class ControlAffineProblem:
         if callable(self.control_cost):
             value = self.control_cost(t, ops.components(x), ops)
             return value if ops is MATH else _conform(value, x, (self.m, self.m))
-        r = self._constant_r
         if ops is MATH:
             return self._constant_r_rows
         if isinstance(x, th.Tensor):
+            # The numpy copy is not read here: under torch.compile with torch.func.grad, torch 2.8 guarded
+            # on it as a tensor and failed the guard check (2.13 does not).
             return self._constant_r_tensor.to(dtype=x.dtype, device=x.device).expand(*x.shape[:-1], self.m, self.m)
-        return np.broadcast_to(r, (*np.shape(x)[:-1], self.m, self.m))
+        return np.broadcast_to(self._constant_r, (*np.shape(x)[:-1], self.m, self.m))
 
     def sigma(self, x: Any) -> Any:
         """Terminal reward sigma(x): shape ``(...)``."""
