@@ -1,4 +1,4 @@
-"""The fast path (stacked networks, fused Adam, foreach Polyak) computes what the plain formula does."""
+"""The fast path (stacked networks, fused Adam, Polyak by lerp) computes what the plain formula does."""
 
 from __future__ import annotations
 
@@ -17,7 +17,6 @@ from torch import nn
 import sb3_bnaf  # noqa: F401
 from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF
 from sb3_bnaf.common.numerics import flush_denormals, flushing_denormals
-from sb3_bnaf.common.optim import LeanAdam
 from sb3_bnaf.naf.naf import bellman_loss, compiled_bellman_loss, compiled_loss_and_gradients, loss_and_gradients
 
 
@@ -204,7 +203,7 @@ def test_torch_func_gradients_are_those_of_backward(algo):
 )
 @pytest.mark.filterwarnings("ignore:.*torch_compile=True is not used:UserWarning")
 def test_same_first_updates_as_the_plain_training_step(algo, torch_compile):
-    """Three updates of train() (fused Adam, foreach Polyak, compiled or not) against plain Adam and SB3's polyak_update."""
+    """Three updates of train() (fused Adam, a lerp per tensor, compiled or not) against plain Adam and SB3's polyak_update."""
     model = algo(
         "MlpPolicy",
         "sb3_bnaf/VanDerPol-v0",
@@ -252,36 +251,12 @@ def test_same_first_updates_as_the_plain_training_step(algo, torch_compile):
         th.testing.assert_close(fast, plain, rtol=1e-5, atol=1e-6)
 
 
-def test_lean_adam_steps_exactly_as_torchs_fused_adam():
-    """LeanAdam's direct kernel call against torch's own fused Adam: the same bits, hooks and fallbacks."""
-    gen = th.Generator().manual_seed(0)
-    shapes = [(3, 5), (7,), (2, 1, 4)]
-    lean_params = [nn.Parameter(th.randn(shape, generator=gen)) for shape in shapes]
-    torch_params = [nn.Parameter(p.detach().clone()) for p in lean_params]
-    lean = LeanAdam(lean_params, lr=1e-2, betas=(0.8, 0.99), weight_decay=0.1)
-    reference = th.optim.Adam(torch_params, lr=1e-2, betas=(0.8, 0.99), weight_decay=0.1, fused=True)
-    hook_calls = []
-    lean.register_step_post_hook(lambda *args: hook_calls.append(1))
-    for step in range(6):
-        if step == 3:  # a restored state (new tensors) and a new learning rate, as SB3's schedule sets it
-            lean.load_state_dict(copy.deepcopy(reference.state_dict()))
-            for group in (*lean.param_groups, *reference.param_groups):
-                group["lr"] = 3e-3
-        for i, (a, b) in enumerate(zip(lean_params, torch_params)):
-            grad = th.randn(a.shape, generator=gen)
-            # Step 4: one parameter without a gradient (Adam skips it): the fallback path.
-            a.grad, b.grad = (None, None) if (step == 4 and i == 1) else (grad.clone(), grad.clone())
-        lean.step()
-        reference.step()
-        for a, b in zip(lean_params, torch_params):
-            th.testing.assert_close(a, b, rtol=0, atol=0)
-        for a, b in zip(lean_params, torch_params):
-            for key in ("exp_avg", "exp_avg_sq", "step"):
-                th.testing.assert_close(lean.state[a][key], reference.state[b][key], rtol=0, atol=0)
-        # The direct path is taken from the second step on (the first creates the state); after
-        # load_state_dict it works on the restored tensors, or the state comparison above would fail.
-        assert (lean._state_lists is not None) == (step > 0)
-    assert len(hook_calls) == 6
+def test_the_default_optimizer_is_torchs_fused_adam():
+    """Public API only: torch's Adam with fused=True (one kernel for all tensors), unless the user picks another."""
+    optimizer = BNAF("MlpPolicy", "sb3_bnaf/VanDerPol-v0").policy.optimizer
+    assert type(optimizer) is th.optim.Adam and optimizer.param_groups[0]["fused"] is True
+    chosen = BNAF("MlpPolicy", "sb3_bnaf/VanDerPol-v0", policy_kwargs=dict(optimizer_kwargs=dict(fused=False)))
+    assert not chosen.policy.optimizer.param_groups[0]["fused"]
 
 
 def adam_first_moment_after_zero_gradients(steps: int) -> th.Tensor:

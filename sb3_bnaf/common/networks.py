@@ -70,8 +70,7 @@ class StackedMLP(nn.Module):
 
     @property
     def _first_weight(self) -> th.Tensor:
-        # Read from the ParameterList's dict, as _layers does (features() asks for the dtype every call).
-        return next(iter(self.weights._parameters.values()))  # type: ignore[return-value]
+        return self.weights[0]
 
     @property
     def num_nets(self) -> int:
@@ -100,7 +99,7 @@ class StackedMLP(nn.Module):
         """
         if th.is_grad_enabled():
             raise RuntimeError("StackedMLP.forward_one is for inference: call it under torch.no_grad()")
-        sources = (*self.weights._parameters.values(), *self.biases._parameters.values())
+        sources = tuple(itertools.chain.from_iterable(self._layers))
         pointers = tuple(p.data_ptr() for p in sources)
         cached = self._inference_cache.get(net)
         if cached is None or cached[1] != pointers or not all(map(operator.is_, cached[0], sources)):
@@ -141,11 +140,9 @@ class StackedMLP(nn.Module):
 
     @property
     def _layers(self) -> tuple[tuple[th.Tensor, th.Tensor], ...]:
-        # The (weight, bias) pairs, read from the ParameterLists' own dicts on every call: iterating
-        # a ParameterList goes through Module.__getattr__ per entry, and slicing one builds a new
-        # module (~250 us). Never cached, so that whatever holds the parameters now is what is used
-        # (torch.func.functional_call swaps the entries of these dicts).
-        return tuple(zip(self.weights._parameters.values(), self.biases._parameters.values()))  # type: ignore[arg-type]
+        # The (weight, bias) pairs, read on every call, never cached, so that whatever holds the
+        # parameters now is what is used (torch.func.functional_call swaps them).
+        return tuple(zip(self.weights, self.biases))
 
     def __setstate__(self, state: dict) -> None:
         super().__setstate__(state)

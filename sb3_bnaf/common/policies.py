@@ -18,7 +18,6 @@ from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
 
 from sb3_bnaf.common.networks import StackedMLP
-from sb3_bnaf.common.optim import LeanAdam
 from sb3_bnaf.common.quadratic import (
     CholeskyPrecision,
     ControlCostPrecision,
@@ -194,7 +193,7 @@ class QuadraticPolicy(BasePolicy):
     features_extractor_class, features_extractor_kwargs, normalize_images:
         As in SB3 (the gradient-based centre requires a flattening extractor).
     optimizer_class, optimizer_kwargs:
-        The optimizer (default :class:`~sb3_bnaf.common.optim.LeanAdam`: torch's fused Adam, stepped directly).
+        The optimizer (default torch's Adam with ``fused=True``).
     dt:
         The former name of ``dt_k`` (models saved before the rename pass it): deprecated.
     """
@@ -225,7 +224,7 @@ class QuadraticPolicy(BasePolicy):
         features_extractor_class: type[BaseFeaturesExtractor] = FlattenExtractor,
         features_extractor_kwargs: dict[str, Any] | None = None,
         normalize_images: bool = True,
-        optimizer_class: type[th.optim.Optimizer] = LeanAdam,
+        optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
         optimizer_kwargs: dict[str, Any] | None = None,
         dt: float | None = None,
     ) -> None:

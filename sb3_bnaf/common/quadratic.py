@@ -228,7 +228,7 @@ class ControlTerms(nn.Module):
         return th.as_tensor(self._g_fn(t, x)).to(obs)
 
 
-def _renamed_terms(state_dict: dict[str, Any], prefix: str, *args: Any) -> None:
+def _renamed_terms(module: nn.Module, state_dict: dict[str, Any], prefix: str, *args: Any) -> None:
     """Models saved before ControlModel became ControlTerms hold its buffers under ``model.``: read them as ``terms.``."""
     for key in [key for key in state_dict if key.startswith(prefix + "model.")]:
         state_dict[prefix + "terms." + key[len(prefix + "model.") :]] = state_dict.pop(key)
@@ -263,7 +263,7 @@ class ControlCostPrecision(nn.Module):
     def __init__(self, terms: ControlTerms) -> None:
         super().__init__()
         self.terms = terms
-        self._register_load_state_dict_pre_hook(_renamed_terms)
+        self.register_load_state_dict_pre_hook(_renamed_terms)
 
     def forward(self, raw: th.Tensor | None, obs: th.Tensor) -> th.Tensor:
         r = self.terms.r(obs) * self.terms.dt_k
@@ -303,7 +303,7 @@ class GradientCentre(nn.Module):
         if not terms.has_control_matrix:
             raise ValueError("GB-BNAF needs the control matrix g(t, x): pass policy_kwargs=dict(control_matrix=...)")
         self.terms = terms
-        self._register_load_state_dict_pre_hook(_renamed_terms)
+        self.register_load_state_dict_pre_hook(_renamed_terms)
         self.create_graph = create_graph
 
     def forward(self, raw: th.Tensor | None, obs: th.Tensor, value: th.Tensor) -> th.Tensor:

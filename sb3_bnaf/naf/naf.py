@@ -422,10 +422,12 @@ class NAF(OffPolicyAlgorithm):
                 th.nn.utils.clip_grad_norm_(self._params, self.max_grad_norm)
             self.policy.optimizer.step()
             with th.no_grad():
-                # Polyak averaging, theta' <- (1 - tau) theta' + tau theta, in one fused call.
-                th._foreach_lerp_(self._target_params, self._params, self.tau)
-                if self._average_params:  # the network the policy acts with (average_tau)
-                    th._foreach_lerp_(self._average_params, self._params, self.policy.average_tau)
+                # Polyak averaging, theta' <- (1 - tau) theta' + tau theta: one lerp per tensor (the
+                # stacked networks hold a few large tensors), SB3's polyak_update takes two.
+                for target, online in zip(self._target_params, self._params):
+                    target.lerp_(online, self.tau)
+                for average, online in zip(self._average_params, self._params):  # average_tau's network
+                    average.lerp_(online, self.policy.average_tau)
             if self._batch_norm_stats:  # none in the default networks: no call on the hot path
                 polyak_update(self._batch_norm_stats, self._batch_norm_stats_target, 1.0)
                 if self._batch_norm_stats_average:
