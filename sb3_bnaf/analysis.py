@@ -32,10 +32,6 @@ def iqm(scores: Sequence[float] | np.ndarray) -> float:
     return float(stats.trim_mean(values, proportiontocut=0.25))
 
 
-def _pooled(scores: Scores) -> np.ndarray:
-    return np.concatenate([np.asarray(v, dtype=np.float64).reshape(-1) for v in scores.values()])
-
-
 def stratified_bootstrap_interval(
     scores: Scores,
     statistic: Callable[[np.ndarray], float] = iqm,

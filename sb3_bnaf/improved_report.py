@@ -181,7 +181,9 @@ def report(
                 f"{optimum - s['median']:.4f} | {s['iqm']:.4f} [{s['interval'][0]:.4f}, {s['interval'][1]:.4f}] | "
                 f"{s['normalised']:.3f} | {s['best_median']:.4f} |"
             )
-        family = [m for m in stats if m.algo in FAMILY]
+        # The best of the family at the furthest episode run (a run stopped early cannot win by its early score).
+        furthest = max((stats[m]["episode"] for m in stats if m.algo in FAMILY), default=None)
+        family = [m for m in stats if m.algo in FAMILY and stats[m]["episode"] == furthest]
         if family:
             best = max(family, key=lambda m: stats[m]["median"])
             gap = optimum - stats[best]["median"]
@@ -234,7 +236,14 @@ def main(argv: list[str] | None = None) -> None:
     )
     args = parser.parse_args(argv)
     experiments, settings = read_experiments(args.experiments)
-    keep = None if args.only is None else {tuple(pair.split(":", 1)) for pair in args.only.split(",")}
+    keep = None
+    if args.only is not None:
+        pairs = [pair.strip() for pair in args.only.split(",") if pair.strip()]
+        if not pairs or any(":" not in pair for pair in pairs):
+            parser.error(
+                f"--only: comma-separated algo:env pairs expected (e.g. bnaf:sb3_bnaf/VanDerPol-v0), got {args.only!r}"
+            )
+        keep = {tuple(pair.split(":", 1)) for pair in pairs}
     print(report(experiments, [int(s) for s in args.seeds.split(",")], args.out, settings, keep))
 
 

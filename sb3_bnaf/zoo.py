@@ -140,15 +140,17 @@ def default_config(algo: str, env_id: str) -> str | None:
 def optimal_value(env_id: str, env_kwargs: dict[str, Any] | None = None) -> float | None:
     """The stored J* of ``env_id`` (:func:`sb3_bnaf.optimal.reference_value`), or None if it has none.
 
-    The stored values are for the default environment settings: with other ``env_kwargs``
-    (``dt``, ``integrator``, ...) there is no stored J* (``sb3-bnaf optimal`` computes one).
+    Values are stored for the default environment settings and for other steps ``dt`` (the Δt
+    sweep's); with other ``env_kwargs`` (``integrator``, ``initial_state``, ...) there is none
+    (``python -m sb3_bnaf.optimal`` computes one).
     """
     from sb3_bnaf.optimal import reference_value
 
-    if any(key != "render_mode" for key in env_kwargs or {}):
+    kwargs = {key: value for key, value in (env_kwargs or {}).items() if key != "render_mode"}
+    if set(kwargs) - {"dt"}:
         return None
     try:
-        return float(reference_value(env_id))
+        return float(reference_value(env_id, kwargs.get("dt")))
     except (KeyError, FileNotFoundError):
         return None
 
@@ -419,7 +421,7 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
         objective, by default; at most ``n_evaluations``).
     :param heartbeat: The heartbeat of trials in an RDB storage (keyword only; None: none).
     :param search_options: Whether a study also searches the options beyond the paper (keyword only;
-        ``n_steps``, ``n_value_networks``, ``centre_penalty``, and ``hjb_weight`` where the environment
+        ``n_steps``, ``n_value_networks``, ``centre_penalty``, ``average_tau``, and ``hjb_weight`` where the environment
         has a problem; default False, the paper's settings only).
     """
 
@@ -581,7 +583,7 @@ def set_tuning_budget(episodes: int | None) -> None:
 def set_search_options(enabled: bool, has_problem: bool = True) -> None:
     """Whether the samplers also search the options beyond the paper (off: the paper's settings only).
 
-    :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty`` and ``hjb_weight``.
+    :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty``, ``average_tau`` and ``hjb_weight``.
     :param has_problem: whether the environment exposes its problem (``hjb_weight`` is searched only then).
     """
     global _search_options, _search_hjb
@@ -599,6 +601,8 @@ def _suggest_options(trial: optuna.Trial, params: dict[str, Any], free_centre: b
         params["centre_penalty"] = trial.suggest_categorical("centre_penalty", [0.0, 1e-3, 1e-2])
     if _search_hjb:
         params["hjb_weight"] = trial.suggest_categorical("hjb_weight", [0.0, 0.1, 1.0])
+    # 0: no averaged network (the policy acts with the online one).
+    params["average_tau"] = trial.suggest_categorical("average_tau", [0.0, 0.01, 0.05])
 
 
 def _suggest_common(trial: optuna.Trial) -> dict[str, Any]:
@@ -627,6 +631,9 @@ def convert_naf_params(params: dict[str, Any]) -> dict[str, Any]:
     for key in ("squash", "create_graph", "n_value_networks"):
         if key in params:
             policy_kwargs[key] = params.pop(key)
+    average_tau = params.pop("average_tau", 0.0)
+    if average_tau:  # 0.0: the paper's acting network (average_tau=None)
+        policy_kwargs["average_tau"] = average_tau
     hyperparams = {
         "learning_rate": params.pop("learning_rate"),
         "batch_size": int(params["batch_size"]),

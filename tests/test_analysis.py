@@ -52,16 +52,22 @@ def test_normalised_score_and_the_zero_control():
 
 def test_report_from_two_experiments(tmp_path):
     env = "sb3_bnaf/Pendulum-v0"
-    for name, offsets in (("paper", {"bnaf": -1.0, "ddpg": -0.5}), ("better", {"bnaf": -0.05})):
+    experiments = (
+        ("paper", {"bnaf": -1.0, "ddpg": -0.5}, (0, 20, 40)),
+        ("better", {"bnaf": -0.05}, (0, 20, 40)),
+        ("stopped", {"bnaf": 2.0}, (0, 20)),  # the best median, but at episode 20 only: not the best preset
+    )
+    for name, offsets, episodes in experiments:
         with open(tmp_path / f"{name}.csv", "w", newline="") as f:
             writer = csv.writer(f)
             writer.writerow(["algo", "env", "seed", "episode", "greedy_return"])
             for algo, level in offsets.items():
                 for seed in (5, 6, 7):
-                    for episode in (0, 20, 40):
+                    for episode in episodes:
                         writer.writerow([algo, env, seed, episode, level - 0.01 * seed - (40 - episode) / 40])
     (tmp_path / "experiments.yml").write_text(
         "paper:\n  csv: paper.csv\n  settings: the authors'\nbetter:\n  csv: better.csv\n  settings: an option\n"
+        "stopped:\n  csv: stopped.csv\n  settings: stopped early\n"
     )
     out = tmp_path / "docs" / "IMPROVED.md"
     main(["--experiments", str(tmp_path / "experiments.yml"), "--seeds", "5,6,7", "--out", str(out)])
@@ -71,3 +77,5 @@ def test_report_from_two_experiments(tmp_path):
     assert f"| {env} | " in text and "bnaf (better) | 40 | 3 | -0.1100 |" in text
     assert f"| {env} | bnaf (better) | " in text.split("against the baselines")[1]
     assert "| 1.00 | – | – |" in text
+    with pytest.raises(SystemExit):
+        main(["--experiments", str(tmp_path / "experiments.yml"), "--only", "bnaf", "--out", str(out)])

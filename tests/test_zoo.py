@@ -227,11 +227,20 @@ def test_samplers() -> None:
 
 
 def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
-    options = dict(n_steps=5, n_value_networks=2, centre_penalty=1e-3, hjb_weight=0.1)
+    options = dict(n_steps=5, n_value_networks=2, centre_penalty=1e-3, hjb_weight=0.1, average_tau=0.05)
     try:
         set_search_options(True, has_problem=True)
         kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
-        assert kwargs["policy_kwargs"] == {"net_arch": [256, 128], "squash": "clip", "n_value_networks": 2}
+        assert kwargs["policy_kwargs"] == {
+            "net_arch": [256, 128],
+            "squash": "clip",
+            "n_value_networks": 2,
+            "average_tau": 0.05,
+        }
+        assert (
+            "average_tau"
+            not in sample_bnaf_params(_fixed(squash="clip", **{**options, "average_tau": 0.0}), 1, 1, {})["policy_kwargs"]
+        )  # 0: no averaged network
         assert (kwargs["n_steps"], kwargs["centre_penalty"], kwargs["hjb_weight"]) == (5, 1e-3, 0.1)
         model = CLASSES["bnaf"]("MlpPolicy", "sb3_bnaf/VanDerPol-v0", **kwargs)  # the sampled kwargs build a model
         assert model.n_steps == 5 and model.q_net.n_value_networks == 2 and model.hjb_weight == 0.1
@@ -246,7 +255,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         set_search_options(False)
     kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
     assert not {"n_steps", "centre_penalty", "hjb_weight"} & set(kwargs)
-    assert "n_value_networks" not in kwargs["policy_kwargs"]
+    assert not {"n_value_networks", "average_tau"} & set(kwargs["policy_kwargs"])
 
 
 def test_a_trial_becomes_a_tuned_hyperparameter_file(tmp_path: Path) -> None:
@@ -455,7 +464,7 @@ def test_optimize(tmp_path: Path, algo: str, search_options: bool) -> None:
     assert {"learning_rate", "batch_size", "tau", "net_width", "net_depth", "noise_std", "noise_decay_fraction"} <= params
     assert ("squash" in params) == (algo != "naf")
     assert ("create_graph" in params) == (algo == "gb_bnaf")
-    options = {"n_steps", "n_value_networks", "hjb_weight"}  # the problem is known: the HJB term is searched
+    options = {"n_steps", "n_value_networks", "hjb_weight", "average_tau"}  # the problem is known: HJB is searched
     assert options <= params if search_options else not options & params
     for trial in trials:  # GB-BNAF's centre penalty only with the loss through grad_x V
         assert ("centre_penalty" in trial.params) == (search_options and trial.params["create_graph"])

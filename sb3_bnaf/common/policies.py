@@ -102,7 +102,7 @@ class QuadraticQNetwork(nn.Module):
         return self.features_extractor(preprocess_obs(obs, self.observation_space, self.normalize_images).to(dtype))
 
     def value(self, obs: th.Tensor) -> th.Tensor:
-        """V(s), shape (B,): only network 0 is evaluated (the Bellman target needs nothing else)."""
+        """V(s) of value network 0, shape (B,) (the Bellman target uses :meth:`target_value`, which takes all K)."""
         return self.mlp(self.features(obs), nets=slice(0, 1))[0, :, 0]
 
     def target_value(self, obs: th.Tensor) -> th.Tensor:

@@ -69,7 +69,8 @@ def bellman_loss(
     if parts.extra_values is None:
         value = criterion(head.q_values(actions, parts), targets)
     else:
-        # The advantage is shared; each value network gets its own mean loss, summed as TD3's critics' are.
+        # The advantage is shared; each value network gets its own mean loss, summed as TD3's critics' are
+        # (so train/loss is K times one network's, and max_grad_norm clips that sum).
         values = th.cat([parts.value.unsqueeze(0), parts.extra_values])
         q_values = values + head.advantage(actions, parts)
         value = criterion(q_values, targets.expand_as(q_values)) * values.shape[0]
@@ -77,6 +78,7 @@ def bellman_loss(
         outside = th.relu((parts.centre - head.action_centre).abs() / head.action_half_range - 1)
         value = value + centre_penalty * outside.square().sum(-1).mean()
     if hjb is not None and hjb_weight:
+        # On value network 0 (the one GB-BNAF's centre and the greedy action read).
         value = value + hjb_weight * hjb(q_net.value, replay_data.observations).square().mean()
     return value, parts
 
@@ -120,14 +122,14 @@ def loss_and_gradients(
     ``benchmarks/experiments/func_grad_ab.py``, in docs/benchmark/THROUGHPUT.md).
     """
 
-    def loss_of(values: tuple[th.Tensor, ...]) -> tuple[th.Tensor, tuple[th.Tensor, tuple[th.Tensor, ...]]]:
+    def loss_of(values: tuple[th.Tensor, ...]) -> tuple[th.Tensor, tuple[th.Tensor, dict[str, th.Tensor]]]:
         named = dict(zip(loss_module.online_parameter_names, values))
         value, parts = th.func.functional_call(loss_module, named, (replay_data, gamma, loss, centre_penalty))
-        # torch.func returns tensors only: the parts without an absent (None) entry.
-        return value, (value, tuple(part for part in parts if part is not None))
+        # torch.func returns tensors only: the parts by name, without an absent (None) entry.
+        return value, (value, {name: part for name, part in parts._asdict().items() if part is not None})
 
     gradients, (value, parts) = th.func.grad(loss_of, has_aux=True)(parameters)
-    return value, QuadraticParts(*parts), gradients
+    return value, QuadraticParts(**parts), gradients
 
 
 @functools.cache

@@ -50,8 +50,27 @@ def load_reference_values() -> dict[str, dict[str, Any]]:
 
 
 def dt_key(env_id: str, dt: float | None) -> str:
-    """The table's key of ``env_id`` at step ``dt`` (the plain id at the default step, None)."""
-    return env_id if dt is None else f"{env_id} dt={float(dt):g}"
+    """The table's key of ``env_id`` at step ``dt`` (the plain id at the env's default step, or None)."""
+    if dt is None or float(dt) == default_dt(env_id):
+        return env_id
+    return f"{env_id} dt={float(dt):g}"
+
+
+def default_dt(env_id: str) -> float | None:
+    """The step ``dt`` an id makes by default (its registered kwargs, else the environment's default), if known."""
+    import inspect
+
+    import gymnasium as gym
+
+    try:
+        spec = gym.spec(env_id)
+    except gym.error.Error:
+        return None
+    if "dt" in spec.kwargs:
+        return float(spec.kwargs["dt"])
+    from sb3_bnaf.problems.env import ControlProblemEnv
+
+    return float(inspect.signature(ControlProblemEnv).parameters["dt"].default)
 
 
 def known_env_ids() -> list[str]:
@@ -116,7 +135,8 @@ def write_reference(solution: OptimalSolution, command: str) -> bool:
         "substeps": solution.substeps,
         "method": solution.method,
         "command": command,
-        "notes_value": NOTES_VALUES.get(solution.env_id),
+        # NOTES.md's values are for the default step only.
+        "notes_value": NOTES_VALUES.get(solution.env_id) if key == solution.env_id else None,
         "solve_time_s": round(solution.solve_time, 1),
         "date": datetime.date.today().isoformat(),
     }
