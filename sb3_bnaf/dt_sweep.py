@@ -21,7 +21,16 @@ from pathlib import Path
 
 import numpy as np
 
-from sb3_bnaf.benchmark import ALGO_COLORS, BENCHMARK_ALGOS, DEFAULT_CSV, PAPER_ENVS, dt_csv, final_returns, read_rows
+from sb3_bnaf.benchmark import (
+    ALGO_COLORS,
+    BENCHMARK_ALGOS,
+    DEFAULT_CSV,
+    PAPER_ENVS,
+    dt_csv,
+    final_returns,
+    furthest_runs,
+    read_rows,
+)
 from sb3_bnaf.common.plotting import save_figure
 
 DEFAULT_DT = 0.1
@@ -39,15 +48,20 @@ def optimum(env_id: str, dt: float) -> tuple[float, str]:
 
 
 def sweep_finals(csv_path: Path, dts: Sequence[float], paper_csv: Path | None) -> dict[float, dict]:
-    """Per Δt: final_returns of its CSV (Δt = 0.1 from the paper CSV where the sweep has none)."""
-    finals = {}
+    """Per Δt: final_returns of its CSV's furthest runs.
+
+    Δt = 0.1 comes from the paper benchmark's CSV where the sweep has no file for it, restricted to
+    the problems and seeds the sweep ran (so that each Δt is the same set of seeds).
+    """
+    tables = {}
     for dt in dts:
         path = dt_csv(csv_path, dt)
-        if not path.exists() and dt == DEFAULT_DT and paper_csv is not None:
-            path = paper_csv
         if path.exists():
-            finals[dt] = final_returns(read_rows(path))
-    return finals
+            tables[dt] = read_rows(path)
+    swept = {(row["env"], row["seed"]) for rows in tables.values() for row in rows}
+    if DEFAULT_DT in dts and DEFAULT_DT not in tables and paper_csv is not None and paper_csv.exists():
+        tables[DEFAULT_DT] = [row for row in read_rows(paper_csv) if (row["env"], row["seed"]) in swept]
+    return {dt: final_returns(furthest_runs(rows)[0]) for dt, rows in tables.items() if rows}
 
 
 def report(csv_path: Path, dts: Sequence[float], out: Path, paper_csv: Path | None = DEFAULT_CSV) -> str:

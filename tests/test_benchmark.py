@@ -451,3 +451,16 @@ def test_dt_sweep_of_two_steps(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) 
     assert "| sb3_bnaf/Pendulum-v0 | 0.2 | -0.0300 | test | rb_bnaf | 2 | 1 |" in text
     assert "| sb3_bnaf/Pendulum-v0 | 0.1 | -0.0300 | test | rb_bnaf | 2 | 1 |" in text
     assert (tmp_path / "dt_sweep_Pendulum-v0.png").stat().st_size > 10_000
+    # Without the sweep's own Δt = 0.1 file, the paper CSV's runs count, for the swept problems and seeds only.
+    (tmp_path / "sweep_dt0.1.csv").unlink()
+    paper = tmp_path / "paper.csv"
+    paper.write_text(
+        "algo,env,seed,episode,greedy_return\n"
+        "rb_bnaf,sb3_bnaf/Pendulum-v0,0,2,-1.0\n"
+        "rb_bnaf,sb3_bnaf/Pendulum-v0,1,2,-9.0\n"  # seed 1 was not swept
+        "rb_bnaf,sb3_bnaf/VanDerPol-v0,0,2,-2.0\n"  # nor this problem
+    )
+    dt_sweep.main(["--csv", str(csv_path), "--dts", "0.2,0.1", "--out", str(out), "--paper-csv", str(paper)])
+    text = out.read_text()
+    assert "| sb3_bnaf/Pendulum-v0 | 0.1 | -0.0300 | test | rb_bnaf | 2 | 1 | -1.0000 |" in text
+    assert "VanDerPol" not in text
