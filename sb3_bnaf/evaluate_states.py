@@ -130,6 +130,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     states_group = parser.add_mutually_exclusive_group()
     states_group.add_argument("--grid", type=int, default=None, metavar="K", help="K points per state component")
     states_group.add_argument("--random", type=int, default=None, metavar="N", help="N random states")
+    parser.add_argument(
+        "--dt", type=float, default=None, help="the environment's step (e.g. the Δt sweep's models; default: the env's)"
+    )
     parser.add_argument("--box-fraction", type=float, default=0.5)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--dp-points", type=int, default=None, help="points per dimension of the one DP grid (n <= 2; 201)")
@@ -150,17 +153,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     from sb3_bnaf.optimal import solve
     from sb3_bnaf.optimal.states import StateOptima, open_loop_returns, optimal_values
 
-    env = gym.make(args.env)
+    if args.dt is not None and not 0 < args.dt <= 1:
+        parser.error(f"--dt: the step must be in (0, 1], got {args.dt}")
+    env_kwargs = {} if args.dt is None else {"dt": args.dt}
+    env = gym.make(args.env, **env_kwargs)
     base = env.unwrapped
     if not hasattr(base, "problem"):
         parser.error(f"--env: {args.env} is not one of this package's problems (it needs a known optimum)")
     if args.grid is None and args.random is None:
         args.grid = 5 if base.problem.n <= 2 else None
         args.random = None if base.problem.n <= 2 else 8
+    env.close()
     out = args.out or Path("states") / f"{args.env.split('/')[-1]}_{args.algo}"
     out.mkdir(parents=True, exist_ok=True)
     models = load_models(args.algo, args.env, args)
-    reference = solve(args.env)
+    reference = solve(args.env, **env_kwargs)
     z = np.asarray(base.initial_state, dtype=np.float64)
     states = state_set(z, reference.states, args.box_fraction, args.grid, args.random, args.seed)
     per_state = base.problem.n > 2 or args.solve_per_state
@@ -176,12 +183,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         seed=args.seed,
         verbose=True,
         per_state=args.solve_per_state,
+        **env_kwargs,
     )
     # An accuracy check: where z itself is in the set (an odd grid), its J* against the stored one.
     at_z = np.flatnonzero(np.all(np.isclose(states, z), axis=1))
     solved_at_z = float(optima.values[at_z[0]]) if at_z.size else float("nan")
-    open_loop = open_loop_returns(args.env, states, reference.controls)
-    all_returns = [np.array([greedy_return(model, args.env, initial_state=list(s)) for s in states]) for _, model in models]
+    open_loop = open_loop_returns(args.env, states, reference.controls, **env_kwargs)
+    all_returns = [
+        np.array([greedy_return(model, args.env, initial_state=list(s), **env_kwargs) for s in states]) for _, model in models
+    ]
     # J*(z') is the best return of any control sequence: where the plan or a policy returned more than the
     # solve found (a few 1e-3 at 100 iterations), that return is the better known value.
     best_known = np.max([optima.values, open_loop, *all_returns], axis=0)
@@ -206,7 +216,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "open loop (the optimal controls from z)": gap_statistics(optima.values - open_loop, target),
     }
     lines = [
-        f"# {args.algo} on {args.env} from {len(states)} initial states",
+        f"# {args.algo} on {args.env}{'' if args.dt is None else f' (Δt = {args.dt:g})'} from {len(states)} initial states",
         "",
         f"`python -m sb3_bnaf.evaluate_states {' '.join(argv)}`",
         "",

@@ -46,8 +46,8 @@ def test_state_set_box_grid_and_random():
         state_set(z, path, 0.5, grid=1, random=None, seed=0)
 
 
-def greedy_return_from(model: BNAF, x: float) -> float:
-    env = gym.make(ENV_ID, initial_state=[x])
+def greedy_return_from(model: BNAF, x: float, **env_kwargs) -> float:
+    env = gym.make(ENV_ID, initial_state=[x], **env_kwargs)
     obs, _ = env.reset()
     total, done = 0.0, False
     while not done:
@@ -77,6 +77,16 @@ def test_command_against_closed_form_optima(tmp_path):
         assert float(row["policy"]) <= -(x**2) / 2 + 1e-9
     summary = (out / "summary.md").read_text()
     assert "| open loop (the optimal controls from z) | " in summary and "share within the target" in summary
+    # Another step (the Δt sweep's models): 5 steps of 0.2, the same closed-form optimum.
+    args = ["--algo", "bnaf", "--env", ENV_ID, "--model", str(tmp_path / "model.zip"), "--grid", "3", "--out", str(out)]
+    assert main([*args, "--dt", "0.2"]) == 0
+    assert "(Δt = 0.2)" in (out / "summary.md").read_text()
+    for row in csv.DictReader(open(out / "states.csv")):
+        x = float(row["x1"])
+        assert float(row["optimum"]) == pytest.approx(-(x**2) / 2, abs=1e-6)
+        assert float(row["policy"]) == pytest.approx(greedy_return_from(model, x, dt=0.2), abs=1e-6)
+    with pytest.raises(SystemExit):
+        main([*args, "--dt", "0"])
 
 
 def test_heatmap_is_drawn(tmp_path):
