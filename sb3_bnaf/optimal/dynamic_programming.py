@@ -19,7 +19,7 @@ from tqdm.auto import tqdm
 from sb3_bnaf.optimal.discretised import Discretised
 from sb3_bnaf.optimal.multistart import structured_starts
 
-__all__ = ["control_levels", "dp_rollouts", "dp_stage", "is_autonomous"]
+__all__ = ["control_levels", "dp_rollouts", "is_autonomous"]
 
 
 def _multilinear(axes: Sequence[np.ndarray], points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -278,16 +278,3 @@ def dp_rollouts(
     method = f"DP {points}^{disc.n} grid on {box}, {fine_controls.shape[0]} controls, greedy rollout"
     return rollouts, method
 
-
-def dp_stage(
-    disc: Discretised,
-    points: int,
-    levels: int,
-    rng: np.random.Generator,
-    verbose: bool,
-    dp_substeps: int | None,
-    zoom: bool = True,
-) -> tuple[list[np.ndarray], str]:
-    """Rollouts of DP policies from z (coarse grids while fitting the box, then the fine grid)."""
-    rollouts, method = dp_rollouts([disc], points, levels, rng, verbose, dp_substeps, zoom)
-    return rollouts[0], method

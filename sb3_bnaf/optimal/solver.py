@@ -19,7 +19,7 @@ from tqdm.auto import tqdm
 
 import sb3_bnaf  # noqa: F401  (registers the paper's environments)
 from sb3_bnaf.optimal.discretised import Discretised
-from sb3_bnaf.optimal.dynamic_programming import control_levels, dp_stage
+from sb3_bnaf.optimal.dynamic_programming import control_levels, dp_rollouts
 from sb3_bnaf.optimal.local import refine, refine_many
 from sb3_bnaf.optimal.multistart import distinct_best, multistart_stage
 from sb3_bnaf.problems.problem import ControlAffineProblem
@@ -246,7 +246,7 @@ def solve(
     if method in ("dp", "both"):
         rollouts, stage_descriptions = [], []
         for points in resolutions:
-            stage_rollouts, description = dp_stage(disc, points, levels, rng, verbose, dp_substeps)
+            (stage_rollouts,), description = dp_rollouts([disc], points, levels, rng, verbose, dp_substeps)
             rollouts.append(stage_rollouts[0])  # the fine grid's rollout
             stage_descriptions.append(description)
         history["dp_rollout"] = max(disc.simulate(rollout)[0] for rollout in rollouts)
