@@ -167,7 +167,8 @@ def test_report_fills_the_readme_between_its_markers(tmp_path):
 
 
 def test_conf_file_replaces_the_project_hyperparameters(tmp_path, monkeypatch, capsys):
-    from sb3_bnaf.benchmark import _build_model, main
+    from sb3_bnaf.benchmark import main
+    from sb3_bnaf.benchmark.runs import _build_model
 
     conf = tmp_path / "tuned.yml"
     conf.write_text(
@@ -180,7 +181,7 @@ def test_conf_file_replaces_the_project_hyperparameters(tmp_path, monkeypatch, c
     assert (default.lr_schedule(1.0), default.batch_size, default.policy.net_arch) == (1e-3, 128, [256, 128])
     # Another file is another experiment: not into the paper's CSV, runs or report; one algorithm; entries for the envs.
     monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr("sb3_bnaf.benchmark.run_all", lambda *args: pytest.fail("a refused command started training"))
+    monkeypatch.setattr("sb3_bnaf.benchmark.cli.run_all", lambda *args: pytest.fail("a refused command started training"))
     own = ["--csv", "t.csv", "--runs-dir", "runs"]
     refusals = {
         "give them their own --csv and --runs-dir": [
@@ -202,8 +203,8 @@ def test_conf_file_replaces_the_project_hyperparameters(tmp_path, monkeypatch, c
         assert message in capsys.readouterr().err, message
     # Accepted: the runs carry the file, and the report goes beside the experiment's CSV.
     calls = {}
-    monkeypatch.setattr("sb3_bnaf.benchmark.run_all", lambda specs, *args: calls.setdefault("specs", specs))
-    monkeypatch.setattr("sb3_bnaf.benchmark.report", lambda csv_path, out_dir: calls.setdefault("out_dir", out_dir) and "")
+    monkeypatch.setattr("sb3_bnaf.benchmark.cli.run_all", lambda specs, *args: calls.setdefault("specs", specs))
+    monkeypatch.setattr("sb3_bnaf.benchmark.cli.report", lambda csv_path, out_dir: calls.setdefault("out_dir", out_dir) and "")
     main([*own, "--conf-file", str(conf), "--algos", "bnaf", "--envs", "sb3_bnaf/Pendulum-v0", "--seeds", "0,1"])
     assert [(spec.algo, spec.seed, spec.config) for spec in calls["specs"]] == [("bnaf", 0, str(conf)), ("bnaf", 1, str(conf))]
     assert calls["out_dir"].resolve() == (tmp_path / "t_report").resolve()

@@ -758,7 +758,8 @@ def test_decaying_noise_of_several_environments_shares_one_count_for_sb3_algorit
     """The Zoo's DDPG with n_envs = 2: its copies of the noise count the episodes of both environments."""
     from stable_baselines3.common.noise import VectorizedActionNoise
 
-    from sb3_bnaf.benchmark import RunSpec, _build_model
+    from sb3_bnaf.benchmark import RunSpec
+    from sb3_bnaf.benchmark.runs import _build_model
 
     model, _ = _build_model(RunSpec("ddpg", "sb3_bnaf/Pendulum-v0", 0, 2, 1, overrides=(("n_envs", 2),)), tmp_path)
     noise = model.action_noise

@@ -277,4 +277,3 @@ def dp_rollouts(
     box = " x ".join(f"[{lo:.3g}, {hi:.3g}]" for lo, hi in bounds)
     method = f"DP {points}^{disc.n} grid on {box}, {fine_controls.shape[0]} controls, greedy rollout"
     return rollouts, method
-
