@@ -31,7 +31,7 @@ def train_and_evaluate(algo: str, seed: int, episodes: int, steps: int | None = 
     from stable_baselines3.common.evaluation import evaluate_policy
     from stable_baselines3.common.monitor import Monitor
 
-    from sb3_bnaf.zoo import ExperimentManager, _file_entries, default_config, register
+    from sb3_bnaf.zoo import ExperimentManager, default_config, file_entries, register
 
     register()
     th.set_num_threads(1)
@@ -41,7 +41,7 @@ def train_and_evaluate(algo: str, seed: int, episodes: int, steps: int | None = 
 
         config = str(Path(rl_zoo3.__file__).parent / "hyperparams" / f"{algo}.yml")
     if steps is None:
-        steps = int(float(_file_entries(Path(config))[ENV_ID]["n_timesteps"]))
+        steps = int(float(file_entries(Path(config))[ENV_ID]["n_timesteps"]))
     args = argparse.Namespace(algo=algo, env=ENV_ID, seed=seed, n_timesteps=steps)
     log_dir = Path("benchmarks/runs/gym_pendulum") / f"{algo}_seed{seed}"
     manager = ExperimentManager(

@@ -128,8 +128,8 @@ def main(argv: Sequence[str] | None = None, prog: str = "python -m sb3_bnaf.enjo
         if optimum is None:
             if optimal_value(recorder.env_id) is not None:
                 print(
-                    f"No optimality gap: the stored J* of {recorder.env_id} is for its default settings, not "
-                    f"{recorder.env_kwargs}; compute J* with: sb3-bnaf optimal --env {recorder.env_id} ..."
+                    f"No optimality gap: the stored J* of {recorder.env_id} is for its default settings (and other "
+                    f"steps dt), not {recorder.env_kwargs}; compute J* with: sb3-bnaf optimal --env {recorder.env_id} ..."
                 )
             continue
         if recorder.episode_returns:

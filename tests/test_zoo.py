@@ -361,9 +361,13 @@ def test_enjoy_without_no_render_and_exp_id(tmp_path: Path, capsys: pytest.Captu
     )
     out = capsys.readouterr().out
     assert "sb3_bnaf-Pendulum-v0_1" in out and "over 2 episode(s)" in out
-    # Other env settings: the stored J* does not apply, and enjoy says so instead of a wrong gap.
+    # Another step dt with a stored J*(dt) (the Δt sweep's): the gap against that value.
     enjoy = ["enjoy", "--algo", "naf", "--env", "sb3_bnaf/Pendulum-v0", "-f", str(tmp_path), "-n", "100"]
     assert cli_main([*enjoy, "--env-kwargs", "dt:0.05"]) == 0
+    out = capsys.readouterr().out
+    assert f"J* = {reference_value('sb3_bnaf/Pendulum-v0', 0.05):.6f}" in out and GAP_LINE.search(out)
+    # Other env settings: no stored J* applies, and enjoy says so instead of a wrong gap.
+    assert cli_main([*enjoy, "--env-kwargs", "integrator:'euler'"]) == 0
     out = capsys.readouterr().out
     assert "No optimality gap: the stored J* of sb3_bnaf/Pendulum-v0 is for its default settings" in out
     assert not GAP_LINE.search(out)

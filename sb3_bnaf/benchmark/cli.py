@@ -47,13 +47,13 @@ from sb3_bnaf.benchmark.runs import RunSpec, run_all
 # =================================================================================== CLI
 def _check_conf_file(parser: argparse.ArgumentParser, conf: Path, algos: list[str], envs: list[str]) -> None:
     """A hyperparameter file is one algorithm's (as the Zoo's --conf-file): one --algos, an entry per --envs."""
-    from sb3_bnaf.zoo import _file_entries
+    from sb3_bnaf.zoo.config import file_entries
 
     if not conf.is_file():
         parser.error(f"--conf-file: no such file {str(conf)!r}")
     if len(algos) != 1:
         parser.error(f"--conf-file holds one algorithm's settings: select one with --algos (got {','.join(algos)})")
-    entries = _file_entries(conf)
+    entries = file_entries(conf)
     missing = [env_id for env_id in envs if env_id not in entries]
     if missing:
         parser.error(f"--conf-file: {conf} has no entry for {', '.join(missing)}; select its environments with --envs")
