@@ -15,6 +15,7 @@ import numpy as np
 import torch as th
 
 from sb3_bnaf.problems.ops import MATH, MathOps, NumpyOps, TorchOps, ops_for
+from sb3_bnaf.problems.shapes import conform, is_nested_numbers
 
 Ops = MathOps | NumpyOps | TorchOps
 #: ``fn(t, x, ops)`` with ``x`` the sequence of state components (see :mod:`sb3_bnaf.problems.ops`).
@@ -165,13 +166,13 @@ class ControlAffineProblem:
         """Drift f(t, x): shape ``(..., n)`` for a batch of states ``(..., n)``."""
         ops = ops_for(x)
         value = self.drift(t, ops.components(x), ops)
-        return value if ops is MATH else _conform(value, x, (self.n,))
+        return value if ops is MATH else conform(value, x, (self.n,))
 
     def g(self, t: Any, x: Any) -> Any:
         """Control matrix g(t, x): shape ``(..., n, m)``."""
         ops = ops_for(x)
         value = self.control_matrix(t, ops.components(x), ops)
-        return value if ops is MATH else _conform(value, x, (self.n, self.m))
+        return value if ops is MATH else conform(value, x, (self.n, self.m))
 
     def q(self, t: Any, x: Any) -> Any:
         """State cost q(t, x): shape ``(...)``."""
@@ -179,7 +180,7 @@ class ControlAffineProblem:
         components = ops.components(x)
         if callable(self.state_cost):
             value = self.state_cost(t, components, ops)
-            return value if ops is MATH else _conform(value, x, ())
+            return value if ops is MATH else conform(value, x, ())
         return ops.scalar(self.state_cost, like=None if ops is MATH else components[0])
 
     def r(self, t: Any, x: Any) -> Any:
@@ -187,7 +188,7 @@ class ControlAffineProblem:
         ops = ops_for(x)
         if callable(self.control_cost):
             value = self.control_cost(t, ops.components(x), ops)
-            return value if ops is MATH else _conform(value, x, (self.m, self.m))
+            return value if ops is MATH else conform(value, x, (self.m, self.m))
         if ops is MATH:
             return self._constant_r_rows
         if isinstance(x, th.Tensor):
@@ -200,7 +201,7 @@ class ControlAffineProblem:
         """Terminal reward sigma(x): shape ``(...)``."""
         ops = ops_for(x)
         value = self.terminal_reward(ops.components(x), ops)
-        return value if ops is MATH else _conform(value, x, ())
+        return value if ops is MATH else conform(value, x, ())
 
     def velocity(self, t: Any, x: Any, u: Any) -> Any:
         """The right-hand side f(t, x) + g(t, x) u of (7), batched (arrays or tensors)."""
@@ -330,7 +331,7 @@ class ControlAffineProblem:
                     raise ValueError(f"{self.name}: {what} failed on the {path} path at the initial state: {exc}") from exc
                 if value.shape != shape:
                     raise ValueError(f"{self.name}: {what} must have shape {shape} (n={n}, m={m}), got {value.shape}")
-                if path == "scalar" and not _is_nested_numbers(raw, len(shape)):
+                if path == "scalar" and not is_nested_numbers(raw, len(shape)):
                     # The environment steps on this path; arrays there would be slow or break it.
                     raise ValueError(f"{self.name}: {what} must give Python numbers on the scalar (math) path, got {raw!r}")
                 if not np.all(np.isfinite(value)):
@@ -341,42 +342,6 @@ class ControlAffineProblem:
         r = np.asarray(self.r(t, x), dtype=np.float64)
         if not np.allclose(r, r.T) or np.min(np.linalg.eigvalsh(r)) <= 0:
             raise ValueError(f"{self.name}: control_cost r must be symmetric positive definite, got {r.tolist()}")
-
-
-def _conform(value: Any, x: Any, trailing: tuple[int, ...]) -> Any:
-    """``value`` with the batch shape of ``x`` (and, for torch, its dtype and device).
-
-    A function whose result does not depend on x (a constant g, say) builds it from Python
-    numbers only, so the backend cannot know the batch shape, dtype or device: restore them here,
-    so that batched results always have shape ``(*batch, *trailing)`` and mix with ``x``.
-    Shapes that do not broadcast are left as they are (construction-time validation reports them).
-    """
-    shape = (*x.shape[:-1], *trailing)
-    if isinstance(x, th.Tensor):
-        if not isinstance(value, th.Tensor):
-            value = th.as_tensor(value)
-        if value.dtype != x.dtype or value.device != x.device:
-            value = value.to(dtype=x.dtype, device=x.device)
-        if value.shape != shape:
-            try:
-                value = value.expand(shape)
-            except RuntimeError:
-                pass
-        return value
-    value = np.asarray(value, dtype=np.float64)
-    if value.shape != shape:
-        try:
-            value = np.broadcast_to(value, shape)
-        except ValueError:
-            pass
-    return value
-
-
-def _is_nested_numbers(value: Any, depth: int) -> bool:
-    """Whether ``value`` is a number (depth 0) or a tuple/list nesting of numbers ``depth`` deep."""
-    if depth == 0:
-        return isinstance(value, numbers.Real) and not isinstance(value, bool)
-    return isinstance(value, (tuple, list)) and all(_is_nested_numbers(v, depth - 1) for v in value)
 
 
 def _check_integrator(integrator: str, substeps: int) -> None:
