@@ -306,7 +306,7 @@ def test_saved_model_refers_to_the_paper_problem(tmp_path):
 @pytest.mark.parametrize("create_graph", [False, True])
 def test_gb_bnaf_trains_with_the_eager_loss_when_asked_to_compile(create_graph):
     """GB-BNAF's grad_x V inside the loss: the compiled loss was slower (and needed a process-wide switch)."""
-    from sb3_bnaf.naf.naf import bellman_loss
+    from sb3_bnaf.common.loss import bellman_loss
 
     with pytest.warns(UserWarning, match="torch_compile=True is not used"):
         model = GBBNAF(

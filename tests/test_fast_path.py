@@ -16,8 +16,8 @@ from torch import nn
 
 import sb3_bnaf  # noqa: F401
 from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF
+from sb3_bnaf.common.loss import bellman_loss, compiled_bellman_loss, compiled_loss_and_gradients, loss_and_gradients
 from sb3_bnaf.common.numerics import flush_denormals, flushing_denormals
-from sb3_bnaf.naf.naf import bellman_loss, compiled_bellman_loss, compiled_loss_and_gradients, loss_and_gradients
 
 
 def tanh_box(nu, low, high):

@@ -14,7 +14,7 @@ from torch.nn import functional as F
 
 from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF
 from sb3_bnaf.common.hjb import HJBResidual
-from sb3_bnaf.naf.naf import bellman_loss
+from sb3_bnaf.common.loss import bellman_loss
 from sb3_bnaf.problems import ControlAffineProblem
 from sb3_bnaf.problems.paper import VAN_DER_POL
 

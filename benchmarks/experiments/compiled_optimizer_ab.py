@@ -22,8 +22,8 @@ import torch as th
 from update_ab import alternating_microseconds, print_medians, trained_pendulum_model  # this folder
 
 from sb3_bnaf import BNAF
+from sb3_bnaf.common.loss import compiled_bellman_loss
 from sb3_bnaf.common.numerics import flush_denormals
-from sb3_bnaf.naf.naf import compiled_bellman_loss
 
 
 def main() -> None:

@@ -24,8 +24,8 @@ import torch as th
 from update_ab import alternating_microseconds, print_medians, trained_pendulum_model  # this folder
 
 import sb3_bnaf
+from sb3_bnaf.common.loss import compiled_bellman_loss, compiled_loss_and_gradients
 from sb3_bnaf.common.numerics import flush_denormals
-from sb3_bnaf.naf.naf import compiled_bellman_loss, compiled_loss_and_gradients
 
 ALGOS = {"naf": sb3_bnaf.NAF, "bnaf": sb3_bnaf.BNAF, "rb_bnaf": sb3_bnaf.RBBNAF}
 

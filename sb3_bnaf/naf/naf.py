@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import functools
 import numbers
 import os
 import shutil
 import warnings
-from collections.abc import Callable
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -22,120 +20,18 @@ from stable_baselines3.common.torch_layers import FlattenExtractor
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, ReplayBufferSamples, Schedule
 from stable_baselines3.common.utils import get_parameters_by_name, polyak_update
 from stable_baselines3.common.vec_env import VecEnv
-from torch import nn
-from torch.nn import functional as F
 
 from sb3_bnaf.common.hjb import HJBResidual
+from sb3_bnaf.common.loss import LOSSES, BellmanLoss, bellman_loss, compiled_bellman_loss, compiled_loss_and_gradients
 from sb3_bnaf.common.networks import NUMPY_ACTIVATIONS
 from sb3_bnaf.common.noise import DecayingOrnsteinUhlenbeckNoise, learn_start
 from sb3_bnaf.common.numerics import flush_denormals
-from sb3_bnaf.common.policies import QuadraticPolicy, QuadraticQNetwork
+from sb3_bnaf.common.policies import QuadraticPolicy, renamed_dt_k
+from sb3_bnaf.common.q_network import QuadraticQNetwork
 from sb3_bnaf.common.quadratic import QuadraticParts
 from sb3_bnaf.naf.policies import MlpPolicy, NAFPolicy
 
 SelfNAF = TypeVar("SelfNAF", bound="NAF")
-LOSSES = ("mse", "huber")
-
-
-def bellman_loss(
-    q_net: QuadraticQNetwork,
-    q_net_target: QuadraticQNetwork,
-    replay_data: ReplayBufferSamples,
-    gamma: float,
-    loss: str,
-    centre_penalty: float = 0.0,
-    hjb: HJBResidual | None = None,
-    hjb_weight: float = 0.0,
-) -> tuple[th.Tensor, QuadraticParts]:
-    """The loss of Q(s, u) against y = r + gamma (1 - done) V_target(s'), and the parts of Q at s.
-
-    With several value networks, each Q_k = V_k + A is fitted to the target made of the smallest
-    target value (clipped double V). ``centre_penalty`` adds that weight times the mean squared
-    distance of the centre outside U, in half-ranges; ``hjb`` with ``hjb_weight`` adds that weight
-    times the mean squared HJB residual of V (:class:`~sb3_bnaf.common.hjb.HJBResidual`).
-
-    A function of the networks (not a method) so that one ``torch.compile`` of it serves every
-    model with the same architecture: the networks are arguments, not guarded constants.
-    """
-    discounts = replay_data.discounts if replay_data.discounts is not None else gamma
-    with th.no_grad():
-        next_values = q_net_target.target_value(replay_data.next_observations).unsqueeze(-1)
-        targets = (replay_data.rewards + (1 - replay_data.dones) * discounts * next_values).squeeze(-1)
-    head = q_net.head
-    # The buffer holds SB3's scaled actions; the head works in the environment's units.
-    actions = head.unscale_actions(replay_data.actions)
-    parts = q_net(replay_data.observations)
-    criterion = F.mse_loss if loss == "mse" else F.smooth_l1_loss
-    if parts.extra_values is None:
-        value = criterion(head.q_values(actions, parts), targets)
-    else:
-        # The advantage is shared; each value network gets its own mean loss, summed as TD3's critics' are
-        # (so train/loss is K times one network's, and max_grad_norm clips that sum).
-        values = th.cat([parts.value.unsqueeze(0), parts.extra_values])
-        q_values = values + head.advantage(actions, parts)
-        value = criterion(q_values, targets.expand_as(q_values)) * values.shape[0]
-    if centre_penalty:
-        outside = th.relu((parts.centre - head.action_centre).abs() / head.action_half_range - 1)
-        value = value + centre_penalty * outside.square().sum(-1).mean()
-    if hjb is not None and hjb_weight:
-        # On value network 0 (the one GB-BNAF's centre and the greedy action read).
-        value = value + hjb_weight * hjb(q_net.value, replay_data.observations).square().mean()
-    return value, parts
-
-
-@functools.cache
-def compiled_bellman_loss() -> Callable[..., tuple[th.Tensor, QuadraticParts]]:
-    """``torch.compile(bellman_loss)``, made once per process on first use."""
-    return th.compile(bellman_loss)
-
-
-class BellmanLoss(nn.Module):
-    """:func:`bellman_loss` as a module of the two networks, for ``torch.func.functional_call``."""
-
-    def __init__(self, q_net: QuadraticQNetwork, q_net_target: QuadraticQNetwork) -> None:
-        super().__init__()
-        self.q_net = q_net
-        self.q_net_target = q_net_target
-        #: The names of the online network's parameters in this module, in ``q_net.parameters()`` order.
-        self.online_parameter_names = tuple(f"q_net.{name}" for name, _ in q_net.named_parameters())
-
-    def forward(
-        self, replay_data: ReplayBufferSamples, gamma: float, loss: str, centre_penalty: float = 0.0
-    ) -> tuple[th.Tensor, QuadraticParts]:
-        """:func:`bellman_loss` of the two networks on a batch."""
-        return bellman_loss(self.q_net, self.q_net_target, replay_data, gamma, loss, centre_penalty)
-
-
-def loss_and_gradients(
-    loss_module: BellmanLoss,
-    parameters: tuple[th.Tensor, ...],
-    replay_data: ReplayBufferSamples,
-    gamma: float,
-    loss: str,
-    centre_penalty: float = 0.0,
-) -> tuple[th.Tensor, QuadraticParts, tuple[th.Tensor, ...]]:
-    """The Bellman loss, the parts of Q, and the gradient of the loss by the online network's ``parameters``.
-
-    The same numbers as ``bellman_loss`` followed by ``loss.backward()``. Under ``torch.compile``,
-    ``torch.func.grad`` puts the forward and the backward in one graph, with no autograd engine and
-    no separate backward function between them (its gain is measured by
-    ``benchmarks/experiments/func_grad_ab.py``, in docs/benchmark/THROUGHPUT.md).
-    """
-
-    def loss_of(values: tuple[th.Tensor, ...]) -> tuple[th.Tensor, tuple[th.Tensor, dict[str, th.Tensor]]]:
-        named = dict(zip(loss_module.online_parameter_names, values))
-        value, parts = th.func.functional_call(loss_module, named, (replay_data, gamma, loss, centre_penalty))
-        # torch.func returns tensors only: the parts by name, without an absent (None) entry.
-        return value, (value, {name: part for name, part in parts._asdict().items() if part is not None})
-
-    gradients, (value, parts) = th.func.grad(loss_of, has_aux=True)(parameters)
-    return value, QuadraticParts(**parts), gradients
-
-
-@functools.cache
-def compiled_loss_and_gradients() -> Callable[..., tuple[th.Tensor, QuadraticParts, tuple[th.Tensor, ...]]]:
-    """``torch.compile(loss_and_gradients)``, made once per process on first use."""
-    return th.compile(loss_and_gradients)
 
 
 class NAF(OffPolicyAlgorithm):
@@ -291,10 +187,7 @@ class NAF(OffPolicyAlgorithm):
         if "dt" in self.policy_kwargs:
             # A model saved before dt was renamed dt_k: translated once here (saved again, it has dt_k).
             kwargs = dict(self.policy_kwargs)
-            dt = kwargs.pop("dt")
-            if kwargs.setdefault("dt_k", dt) != dt:
-                raise ValueError(f"dt is the former name of dt_k: give one of them, got dt={dt!r} and dt_k={kwargs['dt_k']!r}")
-            warnings.warn("policy_kwargs 'dt' is now called 'dt_k' (the environment step Δt_k)", FutureWarning, stacklevel=2)
+            kwargs["dt_k"] = renamed_dt_k(kwargs.pop("dt"), kwargs.get("dt_k"))
             self.policy_kwargs = kwargs
         # Here, not in __init__, so that load() of a model saved with torch_compile=True checks too.
         compiles = self.torch_compile and self.policy_class.centre_from != "gradient"  # GB-BNAF: eager (see below)
