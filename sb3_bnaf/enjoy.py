@@ -11,9 +11,8 @@ paper's problems, rendering is switched off, as with ``--no-render``. Example::
 
 from __future__ import annotations
 
-import contextlib
 import sys
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import gymnasium as gym
@@ -23,6 +22,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
 from sb3_bnaf.train import patched_argv
 from sb3_bnaf.zoo import optimal_value, register
+from sb3_bnaf.zoo.hooks import ZooHook
 
 __all__ = ["EpisodeReturnRecorder", "format_gap", "main"]
 
@@ -78,10 +78,10 @@ def _has_human_render(env_id: str, env_kwargs: dict[str, Any] | None) -> bool:
         env.close()
 
 
-@contextlib.contextmanager
-def _recording(recorders: list[EpisodeReturnRecorder]) -> Iterator[None]:
-    """Within the block, the Zoo's ``enjoy`` builds its env through :class:`EpisodeReturnRecorder`."""
+def recording_hook(recorders: list[EpisodeReturnRecorder]) -> ZooHook:
+    """A hook: within its block, the Zoo's ``enjoy`` builds its env through :class:`EpisodeReturnRecorder`."""
     import rl_zoo3.enjoy
+    import rl_zoo3.utils
 
     original: Callable[..., VecEnv] = rl_zoo3.enjoy.create_test_env
 
@@ -95,11 +95,7 @@ def _recording(recorders: list[EpisodeReturnRecorder]) -> Iterator[None]:
         recorders.append(recorder)
         return recorder
 
-    rl_zoo3.enjoy.create_test_env = create_test_env
-    try:
-        yield
-    finally:
-        rl_zoo3.enjoy.create_test_env = original
+    return ZooHook(rl_zoo3.enjoy, "create_test_env", create_test_env, expected=rl_zoo3.utils.create_test_env)
 
 
 def main(argv: Sequence[str] | None = None, prog: str = "python -m sb3_bnaf.enjoy") -> int:
@@ -121,8 +117,10 @@ def main(argv: Sequence[str] | None = None, prog: str = "python -m sb3_bnaf.enjo
 
     register()
     recorders: list[EpisodeReturnRecorder] = []
-    with _recording(recorders), patched_argv(prog, argv):
+    hook = recording_hook(recorders)
+    with hook.installed(), patched_argv(prog, argv):
         rl_zoo3.enjoy.enjoy()
+    hook.check_used("rl_zoo3.enjoy.enjoy()")  # else no gap would be printed, without a word
     for recorder in recorders:
         optimum = optimal_value(recorder.env_id, recorder.env_kwargs)
         if optimum is None:

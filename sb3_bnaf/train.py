@@ -32,7 +32,7 @@ import contextlib
 import sys
 from collections.abc import Iterator, Sequence
 
-from sb3_bnaf.zoo import TrialHeartbeat, patched_experiment_manager, register
+from sb3_bnaf.zoo import TrialHeartbeat, experiment_manager_hook, register
 
 __all__ = ["main", "patched_argv", "split_arguments"]
 
@@ -120,8 +120,10 @@ def main(argv: Sequence[str] | None = None, prog: str = "python -m sb3_bnaf.trai
     if any(arg == "-h" or (arg.startswith("--he") and "--help".startswith(arg)) for arg in zoo_argv):
         print(_OWN_HELP)
     register()  # before the Zoo's parser reads ALGOS for its --algo choices
-    with patched_experiment_manager(own.objective_window, own.heartbeat, own.search_options), patched_argv(prog, zoo_argv):
+    hook = experiment_manager_hook(own.objective_window, own.heartbeat, own.search_options)
+    with hook.installed(), patched_argv(prog, zoo_argv):
         rl_zoo3.train.train()
+    hook.check_used("rl_zoo3.train.train()")  # an rl-zoo3 that built its own manager: loud, not silent
     return 0
 
 

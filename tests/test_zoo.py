@@ -48,6 +48,7 @@ from sb3_bnaf.zoo import (
     set_tuning_budget,
     trial_entry,
 )
+from sb3_bnaf.zoo.hooks import UnsupportedZooError, ZooHook
 
 REPO = Path(__file__).resolve().parents[1]
 PROBLEMS = list(PAPER_PROBLEMS)
@@ -793,3 +794,54 @@ def test_heartbeat_flags() -> None:
         assert exit_info.value.code == 2
     with pytest.raises(ValueError, match="whole number"):
         TrialHeartbeat(1.5, 10)
+
+
+# ============================================================================= the Zoo's names
+def test_a_zoo_hook_refuses_a_changed_zoo_and_restores_the_name() -> None:
+    """ZooHook: a missing name or another object there is refused by name; the original comes back, also on an error."""
+    import types
+
+    module = types.ModuleType("fake_zoo")
+    module.make = original = lambda: "zoo"
+    hook = ZooHook(module, "make", lambda: "ours", expected=original)
+    with pytest.raises(RuntimeError, match="boom"), hook.installed():
+        assert module.make() == "ours" and hook.calls == 1
+        raise RuntimeError("boom")
+    assert module.make is original
+    hook.check_used("the block")  # one call: used
+    with hook.installed():
+        pass
+    with pytest.raises(UnsupportedZooError, match=r"the block finished without calling fake_zoo\.make"):
+        hook.check_used("the block")
+    absent = ZooHook(module, "absent", str)
+    with pytest.raises(UnsupportedZooError, match=r"fake_zoo\.absent does not exist"), absent.installed():
+        pass
+    module.make = lambda: "a new release's"
+    with pytest.raises(UnsupportedZooError, match=r"fake_zoo\.make is .*, not "), hook.installed():
+        pass
+    counted = ZooHook(module, "make", lambda **kwargs: kwargs, counts=lambda **kwargs: kwargs.get("storage") == "url")
+    with counted.installed():
+        module.make(storage="other")
+        assert counted.calls == 0
+        module.make(storage="url")
+    assert counted.calls == 1
+
+
+def test_train_and_enjoy_fail_loudly_when_the_zoo_bypasses_their_hooks(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A Zoo whose train()/enjoy() no longer build the replaced class/env raises, naming the name, instead of running plain."""
+    import rl_zoo3.enjoy
+    import rl_zoo3.train
+
+    # Stand-ins for a release that builds its own manager / env: they return without calling the hooked names.
+    monkeypatch.setattr(rl_zoo3.train, "train", lambda: None)
+    bypassed = r"rl_zoo3\.train\.train\(\) finished without calling rl_zoo3\.train\.ExperimentManager"
+    with pytest.raises(UnsupportedZooError, match=bypassed):
+        cli_main(["train", "--algo", "naf", "--env", "sb3_bnaf/VanDerPol-v0"])
+    monkeypatch.setattr(rl_zoo3.enjoy, "enjoy", lambda: None)
+    bypassed = r"rl_zoo3\.enjoy\.enjoy\(\) finished without calling rl_zoo3\.enjoy\.create_test_env"
+    with pytest.raises(UnsupportedZooError, match=bypassed):
+        cli_main(["enjoy", "--algo", "naf", "--env", "sb3_bnaf/VanDerPol-v0"])
+    # A release that imports ExperimentManager under another name: refused before anything runs.
+    monkeypatch.setattr(rl_zoo3.train, "ExperimentManager", object)
+    with pytest.raises(UnsupportedZooError, match=r"rl_zoo3\.train\.ExperimentManager is <class 'object'>"):
+        cli_main(["train", "--algo", "naf", "--env", "sb3_bnaf/VanDerPol-v0"])

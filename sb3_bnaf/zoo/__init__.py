@@ -33,7 +33,7 @@ from sb3_bnaf.zoo.config import (
     hyperparams_folder,
     optimal_value,
 )
-from sb3_bnaf.zoo.experiment import ExperimentManager, initialise_rdb_storage, patched_experiment_manager, register
+from sb3_bnaf.zoo.experiment import ExperimentManager, experiment_manager_hook, initialise_rdb_storage, register
 from sb3_bnaf.zoo.samplers import (
     convert_naf_params,
     load_study,
@@ -57,13 +57,13 @@ __all__ = [
     "convert_naf_params",
     "default_config",
     "episode_length",
+    "experiment_manager_hook",
     "file_entries",
     "hyperparams_file",
     "hyperparams_folder",
     "initialise_rdb_storage",
     "load_study",
     "optimal_value",
-    "patched_experiment_manager",
     "register",
     "sample_bnaf_params",
     "sample_gb_bnaf_params",

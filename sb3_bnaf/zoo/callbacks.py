@@ -80,31 +80,7 @@ def check_objective_window(window: int, n_evaluations: int | None = None) -> int
     return int(window)
 
 
-class WindowedEvaluation(EvalCallback):
-    """An ``EvalCallback`` whose ``last_mean_reward`` is the mean of its last ``window`` evaluations.
-
-    It sits between the Zoo's ``TrialEvalCallback`` and ``EvalCallback`` in the method order (see
-    :class:`WindowedTrialEvalCallback`), so the Zoo's own ``_on_step`` reports the averaged value
-    to the trial and its objective returns it, without a copy of either.
-    """
-
-    window: int = 1
-
-    def _init_callback(self) -> None:
-        super()._init_callback()
-        #: The raw mean evaluation return of every evaluation so far, in order.
-        self.evaluation_means: list[float] = []
-
-    def _on_step(self) -> bool:
-        evaluating = self.eval_freq > 0 and self.n_calls % self.eval_freq == 0
-        continue_training = super()._on_step()
-        if evaluating:
-            self.evaluation_means.append(float(self.last_mean_reward))
-            self.last_mean_reward = float(np.mean(self.evaluation_means[-self.window :]))
-        return continue_training
-
-
-class WindowedTrialEvalCallback(rl_zoo3.callbacks.TrialEvalCallback, WindowedEvaluation):
+class WindowedTrialEvalCallback(rl_zoo3.callbacks.TrialEvalCallback):
     """The Zoo's trial evaluation, reporting the mean of the last ``window`` evaluations.
 
     The greedy return of these problems swings from one evaluation to the next (one deterministic
@@ -133,6 +109,26 @@ class WindowedTrialEvalCallback(rl_zoo3.callbacks.TrialEvalCallback, WindowedEva
             )
         # Kept with the trial in the storage, so that its value can be read correctly later (trial_entry).
         self.trial.set_user_attr("objective_window", self.window)
+
+    def _init_callback(self) -> None:
+        super()._init_callback()
+        #: The raw mean evaluation return of every evaluation so far, in order.
+        self.evaluation_means: list[float] = []
+
+    def _on_step(self) -> bool:
+        # The Zoo's TrialEvalCallback._on_step, with one change: the value reported to the trial, and
+        # last_mean_reward (which the Zoo's objective returns), is the mean of the last `window` evaluations.
+        if not (self.eval_freq > 0 and self.n_calls % self.eval_freq == 0):
+            return True
+        EvalCallback._on_step(self)  # the evaluation itself (SB3's), not the Zoo's report of it
+        self.evaluation_means.append(float(self.last_mean_reward))
+        self.last_mean_reward = float(np.mean(self.evaluation_means[-self.window :]))
+        self.eval_idx += 1
+        self.trial.report(self.last_mean_reward, self.eval_idx)
+        if self.trial.should_prune():
+            self.is_pruned = True
+            return False
+        return True
 
 
 # ============================================================================ trials of dead workers

@@ -6,10 +6,8 @@ import contextlib
 import functools
 import random
 import time
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
-from unittest import mock
 
 import gymnasium as gym
 import optuna
@@ -34,26 +32,28 @@ from sb3_bnaf.zoo.config import (
     optimal_value,
     resolve_decay_episodes,
 )
+from sb3_bnaf.zoo.hooks import ZooHook
 from sb3_bnaf.zoo.samplers import SAMPLERS, convert_naf_params, set_search_options, set_tuning_budget
 
 
-@contextlib.contextmanager
-def study_storage(url: str, storage: optuna.storages.BaseStorage) -> Iterator[None]:
-    """Within the block, the Zoo's ``optuna.create_study(storage=url)`` opens ``storage`` instead.
+def study_storage(url: str, storage: optuna.storages.BaseStorage) -> ZooHook:
+    """A hook: within its block, the Zoo's ``optuna.create_study(storage=url)`` opens ``storage`` instead.
 
     The Zoo passes its ``--storage`` string to ``optuna.create_study``; a heartbeat needs a storage
-    object. Only a call with exactly ``url`` is changed (checked, so a Zoo that stops making the
-    call fails in the tests of the heartbeat rather than silently running without it).
+    object. Only a call with exactly ``url`` is changed, and only such a call counts as the hook's
+    use (:meth:`ZooHook.check_used`).
     """
     create_study = optuna.create_study
 
+    def is_the_zoos(*args: Any, **kwargs: Any) -> bool:
+        return kwargs.get("storage") == url
+
     def with_storage(*args: Any, **kwargs: Any) -> optuna.Study:
-        if kwargs.get("storage") == url:
+        if is_the_zoos(*args, **kwargs):
             kwargs["storage"] = storage
         return create_study(*args, **kwargs)
 
-    with mock.patch.object(rl_zoo3.exp_manager.optuna, "create_study", with_storage):
-        yield
+    return ZooHook(rl_zoo3.exp_manager.optuna, "create_study", with_storage, counts=is_the_zoos)
 
 
 # ============================================================================ experiment manager
@@ -112,6 +112,8 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
         self.optimal_value: float | None = None
         self.heartbeat = heartbeat
         self.search_options = search_options
+        #: Within a study with objective_window > 1: the hook that builds WindowedTrialEvalCallback.
+        self._trial_callback_hook: ZooHook | None = None
 
     # ---------------------------------------------------------------------- hyperparameters
     def read_hyperparameters(self) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -180,15 +182,34 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
         check_objective_window(self.objective_window, self.n_evaluations)
         has_problem = hasattr(gym.make(self.env_name.gym_id, **self.env_kwargs).unwrapped, "problem")
         set_search_options(self.search_options, has_problem)
+        storage_hook = None
         with contextlib.ExitStack() as stack:
             if self.storage is not None and not self.storage.endswith(".log"):
                 initialise_rdb_storage(self.storage)
                 if self.heartbeat is not None:
-                    stack.enter_context(study_storage(self.storage, self.heartbeat.storage(self.storage)))
+                    storage_hook = study_storage(self.storage, self.heartbeat.storage(self.storage))
+                    stack.enter_context(storage_hook.installed())
             if self.objective_window != 1:
                 window = functools.partial(WindowedTrialEvalCallback, window=self.objective_window)
-                stack.enter_context(mock.patch.object(rl_zoo3.exp_manager, "TrialEvalCallback", window))
-            super().hyperparameters_optimization()
+                self._trial_callback_hook = ZooHook(
+                    rl_zoo3.exp_manager, "TrialEvalCallback", window, expected=rl_zoo3.callbacks.TrialEvalCallback
+                )
+                stack.enter_context(self._trial_callback_hook.installed())
+            try:
+                super().hyperparameters_optimization()
+            finally:
+                self._trial_callback_hook = None
+            if storage_hook is not None:
+                storage_hook.check_used("ExperimentManager.hyperparameters_optimization()")
+
+    def objective(self, trial: optuna.Trial) -> float:
+        """The Zoo's objective; with ``objective_window`` > 1, checked to have built the windowed callback."""
+        hook = self._trial_callback_hook
+        calls_before = 0 if hook is None else hook.calls
+        value = super().objective(trial)
+        if hook is not None:
+            hook.check_used("ExperimentManager.objective()", since=calls_before)
+        return value
 
     # ---------------------------------------------------------------------------- callbacks
     def create_callbacks(self) -> None:
@@ -247,11 +268,13 @@ def register() -> None:
     rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER.update(dict.fromkeys(ALGO_CLASSES, convert_naf_params))
 
 
-@contextlib.contextmanager
-def patched_experiment_manager(
+def experiment_manager_hook(
     objective_window: int = 1, heartbeat: TrialHeartbeat | None = TrialHeartbeat(), search_options: bool = False
-) -> Iterator[None]:
-    """Within the block, ``rl_zoo3.train`` builds this module's :class:`ExperimentManager`.
+) -> ZooHook:
+    """A hook: within its block, ``rl_zoo3.train.train()`` builds this module's :class:`ExperimentManager`.
+
+    After ``train()`` returns, :meth:`ZooHook.check_used` raises if the Zoo built another one (a
+    release that no longer looks the class up in ``rl_zoo3.train``).
 
     :param objective_window: Passed on to it (see :class:`ExperimentManager`).
     :param heartbeat: Passed on to it (see :class:`ExperimentManager`).
@@ -260,12 +283,7 @@ def patched_experiment_manager(
     import rl_zoo3.train
 
     register()
-    original = rl_zoo3.train.ExperimentManager
     manager = functools.partial(
         ExperimentManager, objective_window=objective_window, heartbeat=heartbeat, search_options=search_options
     )
-    rl_zoo3.train.ExperimentManager = manager  # type: ignore[misc]
-    try:
-        yield
-    finally:
-        rl_zoo3.train.ExperimentManager = original  # type: ignore[misc]
+    return ZooHook(rl_zoo3.train, "ExperimentManager", manager, expected=rl_zoo3.exp_manager.ExperimentManager)
