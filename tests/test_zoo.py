@@ -41,6 +41,7 @@ from sb3_bnaf.zoo import (
     hyperparams_file,
     hyperparams_folder,
     load_study,
+    register,
     sample_bnaf_params,
     sample_gb_bnaf_params,
     sample_naf_params,
@@ -223,8 +224,23 @@ def test_samplers() -> None:
     from rl_zoo3.hyperparams_opt import HYPERPARAMS_CONVERTER, HYPERPARAMS_SAMPLER
     from rl_zoo3.utils import ALGOS
 
+    register()
+    register()  # idempotent
     for algo, cls in CLASSES.items():
         assert ALGOS[algo] is cls and algo in HYPERPARAMS_SAMPLER and algo in HYPERPARAMS_CONVERTER
+
+
+def test_importing_the_zoo_package_changes_nothing_in_the_zoo() -> None:
+    """Only register() (which the entry points call) adds the algorithms to the Zoo's tables; the import does not."""
+    code = (
+        "import sb3_bnaf, sb3_bnaf.zoo, sb3_bnaf.train, sb3_bnaf.enjoy\n"
+        "from rl_zoo3.utils import ALGOS\n"
+        "assert 'naf' not in ALGOS, sorted(ALGOS)\n"
+        "sb3_bnaf.zoo.register()\n"
+        "assert ALGOS['gb_bnaf'] is sb3_bnaf.GBBNAF\n"
+    )
+    result = _subprocess("-c", code)
+    assert result.returncode == 0, result.stderr
 
 
 def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:

@@ -18,7 +18,8 @@ with what the paper's setting needs and the Zoo lacks:
   ``--objective-window`` of ``python -m sb3_bnaf.train``) instead of the Zoo's last evaluation alone.
 
 ``python -m sb3_bnaf.train`` / ``python -m sb3_bnaf.enjoy`` (or ``sb3-bnaf train|enjoy``) are the
-Zoo's scripts with all this in place; see ``docs/ZOO.md``.
+Zoo's scripts with all this in place; see ``docs/ZOO.md``. Importing this package changes nothing
+in the Zoo: code that calls ``rl_zoo3`` itself (a notebook, say) calls :func:`register` first.
 """
 
 from sb3_bnaf.zoo.callbacks import OptimalityGapEvalCallback, TrialHeartbeat, WindowedTrialEvalCallback, check_objective_window
@@ -72,6 +73,3 @@ __all__ = [
     "set_tuning_budget",
     "trial_entry",
 ]
-
-# Importing this module is enough for Zoo code that runs afterwards (e.g. a notebook calling rl_zoo3).
-register()
