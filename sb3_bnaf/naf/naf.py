@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import numbers
 import os
 import shutil
 import warnings
@@ -21,8 +20,9 @@ from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, ReplayB
 from stable_baselines3.common.utils import get_parameters_by_name, polyak_update
 from stable_baselines3.common.vec_env import VecEnv
 
+from sb3_bnaf.common.arguments import check_arguments
 from sb3_bnaf.common.hjb import HJBResidual
-from sb3_bnaf.common.loss import LOSSES, BellmanLoss, bellman_loss, compiled_bellman_loss, compiled_loss_and_gradients
+from sb3_bnaf.common.loss import BellmanLoss, bellman_loss, compiled_bellman_loss, compiled_loss_and_gradients
 from sb3_bnaf.common.networks import NUMPY_ACTIVATIONS
 from sb3_bnaf.common.noise import DecayingOrnsteinUhlenbeckNoise, learn_start
 from sb3_bnaf.common.numerics import flush_denormals
@@ -115,30 +115,10 @@ class NAF(OffPolicyAlgorithm):
         device: th.device | str = "auto",
         _init_setup_model: bool = True,
     ) -> None:
-        if not (isinstance(batch_size, (int, np.integer)) and batch_size >= 1):
-            raise ValueError(f"batch_size must be an integer >= 1, got {batch_size!r}")
-        if not (isinstance(tau, numbers.Real) and 0 < tau <= 1):
-            raise ValueError(f"tau must be in (0, 1], got {tau!r}")
-        if not (isinstance(gamma, numbers.Real) and 0 <= gamma <= 1):
-            raise ValueError(f"gamma must be in [0, 1], got {gamma!r}")
-        if loss not in LOSSES:
-            raise ValueError(f"loss must be one of {LOSSES}, got {loss!r}")
-        if max_grad_norm is not None and not max_grad_norm > 0:
-            raise ValueError(f"max_grad_norm must be > 0 or None, got {max_grad_norm!r}")
-        for name, weight in (("centre_penalty", centre_penalty), ("hjb_weight", hjb_weight)):
-            if isinstance(weight, bool) or not (isinstance(weight, numbers.Real) and np.isfinite(weight) and weight >= 0):
-                raise ValueError(f"{name} must be a finite number >= 0 (0: off), got {weight!r}")
-        if isinstance(n_steps, bool) or not (isinstance(n_steps, (int, np.integer)) and n_steps >= 1):
-            raise ValueError(f"n_steps must be an integer >= 1 (1: the paper's one-step target), got {n_steps!r}")
-        if n_steps > 1 and optimize_memory_usage:
-            raise ValueError(
-                "n_steps > 1 needs optimize_memory_usage=False (SB3's n-step replay buffer has no memory-saving mode)"
-            )
-        if hjb_weight and gamma != 1:
-            raise ValueError(
-                f"hjb_weight > 0 needs gamma = 1: the residual is the undiscounted HJB equation of the finite-horizon "
-                f"problem, got gamma={gamma!r}"
-            )
+        check_arguments(
+            batch_size=batch_size, tau=tau, gamma=gamma, loss=loss, max_grad_norm=max_grad_norm, centre_penalty=centre_penalty,
+            hjb_weight=hjb_weight, n_steps=n_steps, optimize_memory_usage=optimize_memory_usage,
+        )  # fmt: skip
         if learning_starts is None:
             learning_starts = int(batch_size)
         super().__init__(

@@ -1,0 +1,53 @@
+"""The checks of the arguments the algorithms share: a clear error that names the parameter and its range."""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+
+from sb3_bnaf.common.loss import LOSSES
+
+__all__ = ["check_arguments"]
+
+
+def check_arguments(
+    *,
+    batch_size: int,
+    tau: float,
+    gamma: float,
+    loss: str,
+    max_grad_norm: float | None,
+    centre_penalty: float,
+    hjb_weight: float,
+    n_steps: int,
+    optimize_memory_usage: bool,
+) -> None:
+    """Raise a ``ValueError`` naming the first argument of :class:`~sb3_bnaf.NAF` out of its range.
+
+    Checked before SB3 builds anything, so that a bad value never reaches the networks as a NaN.
+    """
+    if not (isinstance(batch_size, (int, np.integer)) and batch_size >= 1):
+        raise ValueError(f"batch_size must be an integer >= 1, got {batch_size!r}")
+    if not (isinstance(tau, numbers.Real) and 0 < tau <= 1):
+        raise ValueError(f"tau must be in (0, 1], got {tau!r}")
+    if not (isinstance(gamma, numbers.Real) and 0 <= gamma <= 1):
+        raise ValueError(f"gamma must be in [0, 1], got {gamma!r}")
+    if loss not in LOSSES:
+        raise ValueError(f"loss must be one of {LOSSES}, got {loss!r}")
+    if max_grad_norm is not None and not max_grad_norm > 0:
+        raise ValueError(f"max_grad_norm must be > 0 or None, got {max_grad_norm!r}")
+    for name, weight in (("centre_penalty", centre_penalty), ("hjb_weight", hjb_weight)):
+        if isinstance(weight, bool) or not (isinstance(weight, numbers.Real) and np.isfinite(weight) and weight >= 0):
+            raise ValueError(f"{name} must be a finite number >= 0 (0: off), got {weight!r}")
+    if isinstance(n_steps, bool) or not (isinstance(n_steps, (int, np.integer)) and n_steps >= 1):
+        raise ValueError(f"n_steps must be an integer >= 1 (1: the paper's one-step target), got {n_steps!r}")
+    if n_steps > 1 and optimize_memory_usage:
+        raise ValueError(
+            "n_steps > 1 needs optimize_memory_usage=False (SB3's n-step replay buffer has no memory-saving mode)"
+        )
+    if hjb_weight and gamma != 1:
+        raise ValueError(
+            f"hjb_weight > 0 needs gamma = 1: the residual is the undiscounted HJB equation of the finite-horizon "
+            f"problem, got gamma={gamma!r}"
+        )
