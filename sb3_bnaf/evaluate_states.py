@@ -15,7 +15,9 @@ path from z moves in component d (max over t of |x_d(t) − z_d|, at least 0.25)
 takes K points per component, ``--random N`` takes N uniform draws (reproducible with
 ``--seed``). Outputs under ``--out``: ``states.csv`` (every state and model), ``summary.md`` (the
 median, 90th percentile and worst gap, and the share of states within the problem's target gap),
-and for n = 2 ``heatmap.png``, the gap over the plane with z marked.
+and for n = 2 ``heatmap.png``, the gap over the plane with z marked. ``--optima FILE`` keeps the
+solver's J*(z') in an ``.npz``, so that other algorithms on the same states (same env, Δt, set)
+reuse it instead of solving again.
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ import numpy as np
 
 from sb3_bnaf.benchmark import TARGET_GAPS
 from sb3_bnaf.common.evaluation import greedy_return
+from sb3_bnaf.optimal.states import StateOptima
 
 #: The smallest half-width of the box per component (a component the optimal path hardly moves).
 MIN_SPAN = 0.25
@@ -73,6 +76,33 @@ def load_models(algo: str, env_id: str, args: argparse.Namespace) -> list[tuple[
     if missing:
         raise FileNotFoundError(f"no such model: {', '.join(missing)}")
     return [(str(p), algo_class.load(p, device="cpu")) for p in paths]
+
+
+def read_optima(path: Path, env_id: str, dt: float | None, states: np.ndarray) -> StateOptima | None:
+    """The optima stored in ``path`` (see :func:`write_optima`), or None where it is absent or for other states."""
+    if not path.exists():
+        return None
+    with np.load(path, allow_pickle=False) as stored:
+        stored_dt = float(stored["dt"])
+        same_dt = np.isnan(stored_dt) if dt is None else stored_dt == dt
+        if not (str(stored["env_id"]) == env_id and same_dt and np.array_equal(stored["states"], states)):
+            print(f"{path} holds the optima of other states (or another env or Δt): computing them again")
+            return None
+        return StateOptima(stored["states"], stored["values"], stored["controls"], str(stored["method"]))
+
+
+def write_optima(path: Path, env_id: str, dt: float | None, optima: StateOptima) -> None:
+    """Store J*(z') with what it is for (env, Δt and the states), for :func:`read_optima`."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    np.savez(
+        path,
+        env_id=env_id,
+        dt=np.nan if dt is None else dt,
+        states=optima.states,
+        values=optima.values,
+        controls=optima.controls,
+        method=optima.method,
+    )
 
 
 def gap_statistics(gaps: np.ndarray, target: float) -> dict[str, float]:
@@ -147,11 +177,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         action="store_true",
         help="a full solve() per state also for n <= 2 (slower; for states whose paths spread too wide for one DP grid)",
     )
+    parser.add_argument(
+        "--optima",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="an .npz of J*(z') for the states: read where it holds the same env, Δt and states, else computed and "
+        "written (the solve per state is the cost; other algorithms on the same states reuse it)",
+    )
     parser.add_argument("--out", type=Path, default=None, help="default: states/<env>_<algo>")
     argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(argv)
     from sb3_bnaf.optimal import solve
-    from sb3_bnaf.optimal.states import StateOptima, open_loop_returns, optimal_values
+    from sb3_bnaf.optimal.states import open_loop_returns, optimal_values
 
     if args.dt is not None and not 0 < args.dt <= 1:
         parser.error(f"--dt: the step must be in (0, 1], got {args.dt}")
@@ -175,16 +213,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"n = {base.problem.n}: one solve() per state for {len(states)} states (minutes each on 2 cores)")
     # The one DP's rollouts start near their optima: 100 iterations refine them (a full solve takes its own).
     max_iter = args.max_iter if per_state or args.max_iter is not None else 100
-    optima = optimal_values(
-        args.env,
-        states,
-        dp_points=args.dp_points,
-        max_iter=max_iter,
-        seed=args.seed,
-        verbose=True,
-        per_state=args.solve_per_state,
-        **env_kwargs,
-    )
+    optima = read_optima(args.optima, args.env, args.dt, states) if args.optima is not None else None
+    if optima is None:
+        optima = optimal_values(
+            args.env,
+            states,
+            dp_points=args.dp_points,
+            max_iter=max_iter,
+            seed=args.seed,
+            verbose=True,
+            per_state=args.solve_per_state,
+            **env_kwargs,
+        )
+        if args.optima is not None:
+            write_optima(args.optima, args.env, args.dt, optima)
+    else:
+        print(f"J*(z') of the {len(states)} states read from {args.optima} ({optima.method})")
     # An accuracy check: where z itself is in the set (an odd grid), its J* against the stored one.
     at_z = np.flatnonzero(np.all(np.isclose(states, z), axis=1))
     solved_at_z = float(optima.values[at_z[0]]) if at_z.size else float("nan")

@@ -89,6 +89,30 @@ def test_command_against_closed_form_optima(tmp_path):
         main([*args, "--dt", "0"])
 
 
+def test_optima_file_is_reused_for_the_same_states_only(tmp_path, monkeypatch, capsys):
+    """--optima: the first run writes J*(z'), a second on the same env, Δt and states reads it, others recompute."""
+    import sb3_bnaf.optimal.states
+
+    model = BNAF("MlpPolicy", ENV_ID, seed=0, learning_starts=32, batch_size=32)
+    model.save(tmp_path / "model.zip")
+    optima = tmp_path / "optima.npz"
+    args = ["--algo", "bnaf", "--env", ENV_ID, "--model", str(tmp_path / "model.zip"), "--out", str(tmp_path / "out")]
+    assert main([*args, "--grid", "3", "--optima", str(optima)]) == 0
+    first = list(csv.DictReader(open(tmp_path / "out" / "states.csv")))
+    solves = []
+    real = sb3_bnaf.optimal.states.optimal_values
+    monkeypatch.setattr(sb3_bnaf.optimal.states, "optimal_values", lambda *a, **k: solves.append(1) or real(*a, **k))
+    capsys.readouterr()
+    assert main([*args, "--grid", "3", "--optima", str(optima)]) == 0
+    assert solves == [] and "read from" in capsys.readouterr().out
+    assert list(csv.DictReader(open(tmp_path / "out" / "states.csv"))) == first
+    for other in (["--grid", "5"], ["--grid", "3", "--dt", "0.2"]):  # other states, another step: solved again
+        assert main([*args, *other, "--optima", str(optima)]) == 0
+    assert solves == [1, 1]
+    for row in csv.DictReader(open(tmp_path / "out" / "states.csv")):  # the last run (Δt = 0.2) wrote its own
+        assert float(row["optimum"]) == pytest.approx(-(float(row["x1"]) ** 2) / 2, abs=1e-6)
+
+
 def test_heatmap_is_drawn(tmp_path):
     states = np.stack(np.meshgrid(np.linspace(0, 1, 4), np.linspace(-1, 1, 4)), -1).reshape(-1, 2)
     gaps = {"policy": np.linspace(0.001, 1, 16), "open loop": np.linspace(0.01, 2, 16)}
