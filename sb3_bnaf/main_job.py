@@ -28,10 +28,12 @@ import sys
 import time
 from collections.abc import Sequence
 
+import numpy as np
 from huggingface_sb3 import EnvironmentName
 from rl_zoo3.utils import get_latest_run_id
 
-from sb3_bnaf.plot_trajectory import agent_rollout, plot_rollouts
+from sb3_bnaf.common.evaluation import largest_step, total_variation
+from sb3_bnaf.plot_trajectory import agent_rollout, optimal_reference, plot_rollouts
 from sb3_bnaf.train import main as train_main
 from sb3_bnaf.zoo import episode_length
 
@@ -94,12 +96,23 @@ def main(argv: Sequence[str] | None = None) -> int:
     if os.path.isfile(os.path.join(log_path, "best_model.zip")):
         # The Zoo's best_model.zip: the agent at the evaluation with the best greedy return.
         rollouts["best evaluated"] = agent_rollout(ALGO, ENV_ID, args.log_folder, exp_id, load_best=True)[0]
-    reference = plot_rollouts(ENV_ID, rollouts, output, env_kwargs)
+    reference, solution = optimal_reference(ENV_ID, env_kwargs)
+    plot_rollouts(ENV_ID, rollouts, output, env_kwargs, reference=(reference, solution))
 
     print()
     print(f"GB-BNAF on {ENV_ID}: {args.episodes} episodes in {train_time:.0f} s (seed {args.seed}); J* = {reference:.5f}")
+
+    def chatter(controls: np.ndarray) -> str:
+        # How much the control chatters (issue #17): the optimal one changes smoothly.
+        return f"total variation {total_variation(controls):7.3f}, largest step {largest_step(controls):.3f}"
+
     for label, rollout in rollouts.items():
-        print(f"  {label:<15} greedy return {rollout.value:9.5f}   gap J* - return {reference - rollout.value:8.5f}")
+        print(
+            f"  {label:<15} greedy return {rollout.value:9.5f}   gap J* - return {reference - rollout.value:8.5f}   "
+            f"control: {chatter(rollout.controls)}"
+        )
+    if solution is not None:
+        print(f"  {'optimal':<15} return {solution.value:16.5f}   {'':26s}   control: {chatter(solution.controls)}")
     print(f"  trajectories    {output}")
     print(f"  log folder      {log_path}")
     return 0

@@ -30,7 +30,16 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 from sb3_bnaf.zoo import optimal_value, register
 
-__all__ = ["Rollout", "agent_rollout", "greedy_rollout", "load_agent", "main", "plot_rollouts", "plot_trajectory"]
+__all__ = [
+    "Rollout",
+    "agent_rollout",
+    "greedy_rollout",
+    "load_agent",
+    "main",
+    "optimal_reference",
+    "plot_rollouts",
+    "plot_trajectory",
+]
 
 
 @dataclass
@@ -211,41 +220,56 @@ def agent_rollout(
         env.close()
 
 
+def optimal_reference(env_id: str, env_kwargs: dict[str, Any] | None = None) -> tuple[float | None, Any]:
+    """J* and the optimal open-loop solution (:func:`sb3_bnaf.optimal.solve`), or (stored J* or None, None).
+
+    J* is the stored reference value (at the default env settings) or the value of the fresh
+    solve, whichever is higher. An environment without a problem has no solve.
+    """
+    kwargs = dict(env_kwargs or {})
+    probe = gym.make(env_id, **kwargs)
+    is_problem = hasattr(probe.unwrapped, "problem")
+    probe.close()
+    reference = optimal_value(env_id, kwargs)
+    if not is_problem:
+        return reference, None
+    from sb3_bnaf.optimal import solve
+
+    print(f"Solving {env_id} for the optimal open-loop solution ...")
+    solution = solve(env_id, **kwargs)
+    return (solution.value if reference is None or solution.value > reference else reference), solution
+
+
 def plot_rollouts(
     env_id: str,
     rollouts: Mapping[str, Rollout],
     path: str | Path,
     env_kwargs: dict[str, Any] | None = None,
     optimal: bool = True,
+    reference: tuple[float | None, Any] | None = None,
 ) -> float | None:
     """Plot greedy rollouts (label -> rollout) beside the optimal solution; return J* (None if unknown).
 
-    J* is the stored reference value (at the default env settings) or the value of a fresh
-    :func:`sb3_bnaf.optimal.solve`, whichever is higher (the solve is needed for the plot anyway).
+    J* and the solution are :func:`optimal_reference`'s, computed here unless ``reference`` gives them.
     """
     kwargs = dict(env_kwargs or {})
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    probe = gym.make(env_id, **kwargs)
-    is_problem = hasattr(probe.unwrapped, "problem")
-    probe.close()
-    reference = optimal_value(env_id, kwargs)
     labels = " / ".join(rollouts)
-    if optimal and is_problem:
-        from sb3_bnaf.optimal import plot_solution, solve
+    if not optimal:
+        reference = (optimal_value(env_id, kwargs), None)
+    value, solution = optimal_reference(env_id, kwargs) if reference is None else reference
+    if solution is not None:
+        from sb3_bnaf.optimal import plot_solution
 
-        print(f"Solving {env_id} for the optimal open-loop solution ...")
-        solution = solve(env_id, **kwargs)
-        if reference is None or solution.value > reference:
-            reference = solution.value
         extras = [
             {"label": label, "times": r.times, "states": r.states, "controls": r.controls, "value": r.value}
             for label, r in rollouts.items()
         ]
-        plot_solution(solution, path, extra=extras, title=f"{env_id}: {labels} vs optimal (J* = {reference:.5g})")
+        plot_solution(solution, path, extra=extras, title=f"{env_id}: {labels} vs optimal (J* = {value:.5g})")
     else:
         _plot_plain(rollouts, path, f"{env_id}: {labels}")
-    return reference
+    return value
 
 
 def plot_trajectory(

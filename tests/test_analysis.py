@@ -79,3 +79,14 @@ def test_report_from_two_experiments(tmp_path):
     assert "| 1.00 | – | – |" in text
     with pytest.raises(SystemExit):
         main(["--experiments", str(tmp_path / "experiments.yml"), "--only", "bnaf", "--out", str(out)])
+
+
+def test_total_variation_and_largest_step_of_a_control_sequence():
+    from sb3_bnaf.common.evaluation import largest_step, total_variation
+
+    bang_bang = np.array([1.0, -1.0, 1.0, 1.0, -1.0])  # three switches between the bounds of [-1, 1]
+    assert total_variation(bang_bang) == 6.0 and largest_step(bang_bang) == 2.0
+    two_controls = np.array([[0.0, 0.0], [0.5, -0.25], [0.25, 0.0]])  # (k, m): summed over both components
+    assert total_variation(two_controls) == pytest.approx(0.5 + 0.25 + 0.25 + 0.25)
+    assert largest_step(two_controls) == 0.5
+    assert total_variation(np.zeros((1, 2))) == 0.0 and largest_step(np.zeros((1, 2))) == 0.0

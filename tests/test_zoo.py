@@ -468,6 +468,15 @@ def test_main_job_runs(tmp_path: Path, capsys: pytest.CaptureFixture, quick_solv
     assert (tmp_path / "gb_bnaf_vdp_trajectory.png").is_file()
     assert re.search(r"final model +greedy return +-?[\d.]+ +gap J\* - return +-?[\d.]+", out), out
     assert "J* = " in out
+    # The chattering of the final model's control and of the optimal one, as the total variation and largest step.
+    from sb3_bnaf.common.evaluation import largest_step, total_variation
+    from sb3_bnaf.plot_trajectory import agent_rollout
+
+    final = agent_rollout("gb_bnaf", "sb3_bnaf/VanDerPol-v0", str(tmp_path), 1)[0]
+    line = re.search(r"final model .*control: total variation +([\d.]+), largest step ([\d.]+)", out)
+    assert line and float(line[1]) == pytest.approx(total_variation(final.controls), abs=1e-3), out
+    assert float(line[2]) == pytest.approx(largest_step(final.controls), abs=1e-3)
+    assert re.search(r"optimal +return +-?[\d.]+ .*control: total variation +[\d.]+, largest step [\d.]+", out), out
 
 
 # =============================================================================== optimisation

@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 import gymnasium as gym
+import numpy as np
 
 
 def greedy_return(model: Any, env: str | gym.Env, **env_kwargs: Any) -> float:
@@ -30,3 +31,27 @@ def greedy_return(model: Any, env: str | gym.Env, **env_kwargs: Any) -> float:
         total += float(reward)
         done = terminated or truncated
     return total
+
+
+def total_variation(controls: np.ndarray) -> float:
+    """The total variation of a control sequence, sum_i |u_{i+1} - u_i| (summed over the components).
+
+    How much a greedy control chatters: a bang-bang one switching between the bounds of U = [-1, 1]
+    adds 2 per switch, while the optimal controls of these problems change smoothly (issue #17
+    compares the two).
+
+    Parameters
+    ----------
+    controls:
+        The controls of one episode, shape ``(k,)`` or ``(k, m)``.
+    """
+    u = np.asarray(controls, dtype=np.float64)
+    u = u.reshape(len(u), -1)
+    return float(np.abs(np.diff(u, axis=0)).sum())
+
+
+def largest_step(controls: np.ndarray) -> float:
+    """The largest change of the control from one step to the next, max_i max_j |u_{i+1,j} - u_{i,j}| (0 for k < 2)."""
+    u = np.asarray(controls, dtype=np.float64)
+    u = u.reshape(len(u), -1)
+    return float(np.abs(np.diff(u, axis=0)).max()) if len(u) > 1 else 0.0
