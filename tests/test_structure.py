@@ -180,5 +180,5 @@ def test_no_module_of_the_package_is_much_over_400_lines() -> None:
 def test_benchmarks_readme_lists_every_script() -> None:
     for folder in (REPO / "benchmarks", REPO / "benchmarks" / "experiments"):
         readme = (folder / "README.md").read_text()
-        missing = [p.name for p in folder.glob("*.py") if f"`{p.name}`" not in readme and f"{p.name}" not in readme]
+        missing = [p.name for p in folder.glob("*.py") if p.name not in readme]
         assert missing == [], f"{folder.relative_to(REPO)}/README.md does not name {missing}"
