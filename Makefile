@@ -8,6 +8,10 @@ TORCH_PIN ?= torch==2.13.0
 # a second venv. No CPU-only build of it is on PyPI, so this is a CUDA build (about 3 GB, run on the CPU).
 OLDEST_TORCH ?= torch==2.8.0
 OLDEST_VENV ?= .venv-oldest-torch
+# Measured: the installed venv is 6.6 GB and pip holds the 3.5 GB of wheels while it unpacks them
+# (--no-cache-dir keeps no second copy). With less free space the job is skipped, saying so, rather
+# than failing half-way with "No space left on device".
+OLDEST_TORCH_NEED_MB ?= 11000
 # The tests of the code that touches torch (the head, the training step and its compiled paths, the
 # options, the problems' torch arithmetic); the learning tests' thresholds were measured on TORCH_PIN.
 OLDEST_TORCH_TESTS ?= tests/test_head.py tests/test_fast_path.py tests/test_algorithms.py tests/test_options.py \
@@ -27,15 +31,24 @@ $(VENV)/.installed: setup.cfg pyproject.toml
 install-oldest-torch: $(OLDEST_VENV)/.installed
 
 $(OLDEST_VENV)/.installed: setup.cfg pyproject.toml
-	$(PYTHON) -m venv $(OLDEST_VENV)
-	$(OLDEST_VENV)/bin/python -m pip install --quiet --upgrade pip
-	$(OLDEST_VENV)/bin/python -m pip install --quiet "$(OLDEST_TORCH)"
-	$(OLDEST_VENV)/bin/python -m pip install --quiet -e ".[tests]" "$(OLDEST_TORCH)"
+	@avail=$$(df -Pm . | awk 'NR==2 {print $$4}'); \
+	if [ "$$avail" -lt "$(OLDEST_TORCH_NEED_MB)" ]; then \
+		echo "SKIPPED: the $(OLDEST_TORCH) venv needs $(OLDEST_TORCH_NEED_MB) MB free here, $$avail MB are;" \
+			"free space or set OLDEST_TORCH_NEED_MB to run it"; \
+		mkdir -p $(OLDEST_VENV) && touch $(OLDEST_VENV)/.skipped; \
+		exit 0; \
+	fi; \
+	rm -f $(OLDEST_VENV)/.skipped; \
+	$(PYTHON) -m venv $(OLDEST_VENV) && \
+	$(OLDEST_VENV)/bin/python -m pip install --quiet --no-cache-dir --upgrade pip && \
+	$(OLDEST_VENV)/bin/python -m pip install --quiet --no-cache-dir "$(OLDEST_TORCH)" && \
+	$(OLDEST_VENV)/bin/python -m pip install --quiet --no-cache-dir -e ".[tests]" "$(OLDEST_TORCH)" && \
 	touch $@
 
 # The oldest supported torch: the torch-facing tests in a second venv.
 test-oldest-torch: install-oldest-torch
-	$(OLDEST_VENV)/bin/python -c "import torch; print('oldest supported torch:', torch.__version__)"
+	@if [ -e $(OLDEST_VENV)/.skipped ]; then echo "SKIPPED: tests on $(OLDEST_TORCH) (not enough disk, see above)"; exit 0; fi; \
+	$(OLDEST_VENV)/bin/python -c "import torch; print('oldest supported torch:', torch.__version__)" && \
 	$(OLDEST_VENV)/bin/python -m pytest -q -p no:cacheprovider $(OLDEST_TORCH_TESTS)
 
 lint: install
