@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 # Pinned here (not in setup.cfg) so that pip takes the CPU build and no multi-GB CUDA wheel.
 TORCH_PIN ?= torch==2.13.0
 # The oldest torch the package supports (setup.cfg's floor, stable-baselines3 2.9's own): its tests run in
-# a second venv. No CPU-only build of it is on PyPI, so this is a CUDA build (about 3 GB, run on the CPU).
+# a second venv. No CPU-only build of it is on PyPI, so this is a CUDA build (run on the CPU; its size below).
 OLDEST_TORCH ?= torch==2.8.0
 OLDEST_VENV ?= .venv-oldest-torch
 # Measured: the installed venv is 6.6 GB and pip holds the 3.5 GB of wheels while it unpacks them
