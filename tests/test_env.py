@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import math
 import runpy
 import warnings
@@ -303,6 +304,7 @@ def test_gymnasium_env_checker(env_id: str, render_mode: str | None) -> None:
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_sb3_env_checker(env_id: str) -> None:
+    gc.collect()  # an earlier test's garbage (an unclosed file's ResourceWarning) is not this test's warning
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         sb3_check_env(ControlProblemEnv(PAPER_PROBLEMS[env_id]), warn=True)

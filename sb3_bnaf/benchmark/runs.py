@@ -86,7 +86,9 @@ def _build_model(spec: RunSpec, run_dir: Path) -> Any:
     from sb3_bnaf.zoo import ExperimentManager, episode_length, register
 
     register()
-    steps = spec.episodes * episode_length(gym.make(spec.env_id, **dict(spec.env_kwargs)))
+    probe = gym.make(spec.env_id, **dict(spec.env_kwargs))
+    steps = spec.episodes * episode_length(probe)
+    probe.close()
     args = argparse.Namespace(algo=spec.algo, env=spec.env_id, seed=spec.seed, n_timesteps=steps, benchmark=True)
     manager = ExperimentManager(
         args,
@@ -273,7 +275,10 @@ def train_run(spec: RunSpec, run_dir: Path, report_row: Callable[[dict[str, Any]
             self._on_rollout_start()
 
     remaining = total_steps - (0 if meta is None else int(meta["num_timesteps"]))
-    model.learn(remaining, callback=GreedyEvaluation(), reset_num_timesteps=meta is None)
+    try:
+        model.learn(remaining, callback=GreedyEvaluation(), reset_num_timesteps=meta is None)
+    finally:  # also where a stop (Ctrl-C) or an error ends the run: its Monitor files are closed
+        model.get_env().close()
 
 
 def random_state(model: Any) -> dict[str, Any]:
