@@ -244,10 +244,15 @@ def test_importing_the_zoo_package_changes_nothing_in_the_zoo() -> None:
 
 
 def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
-    options = dict(n_steps=5, n_value_networks=2, centre_penalty=1e-3, hjb_weight=0.1, average_tau=0.05)
+    options = dict(n_steps=5, n_value_networks=2, centre_penalty=1e-3, hjb_weight=0.1, average_tau=0.05, lr_schedule="linear")
     try:
         set_search_options(True, has_problem=True)
         kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
+        # The learning rate decays linearly from the sampled one to 0 at the run's end.
+        learning_rate = _BASE_PARAMS["learning_rate"]
+        assert [kwargs["learning_rate"](p) for p in (1.0, 0.25, 0.0)] == [learning_rate, learning_rate / 4, 0.0]
+        entry = convert_naf_params({**_BASE_PARAMS, "lr_schedule": "linear"})
+        assert entry["learning_rate"] == f"lin_{learning_rate}"  # a file entry the Zoo reads as the same schedule
         assert kwargs["policy_kwargs"] == {
             "net_arch": [256, 128],
             "squash": "clip",
@@ -261,6 +266,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert (kwargs["n_steps"], kwargs["centre_penalty"], kwargs["hjb_weight"]) == (5, 1e-3, 0.1)
         model = CLASSES["bnaf"]("MlpPolicy", "sb3_bnaf/VanDerPol-v0", **kwargs)  # the sampled kwargs build a model
         assert model.n_steps == 5 and model.q_net.n_value_networks == 2 and model.hjb_weight == 0.1
+        assert model.lr_schedule(0.5) == learning_rate / 2
         # NAF's centre is in U: no penalty; GB-BNAF's only with create_graph.
         assert "centre_penalty" not in sample_naf_params(_fixed(**options), 1, 1, {})
         assert "centre_penalty" not in sample_gb_bnaf_params(_fixed(squash="tanh", create_graph=False, **options), 1, 1, {})
@@ -272,6 +278,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         set_search_options(False)
     kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
     assert not {"n_steps", "centre_penalty", "hjb_weight"} & set(kwargs)
+    assert kwargs["learning_rate"] == _BASE_PARAMS["learning_rate"]  # constant: the paper's
     assert not {"n_value_networks", "average_tau"} & set(kwargs["policy_kwargs"])
 
 
@@ -494,7 +501,8 @@ def test_optimize(tmp_path: Path, algo: str, search_options: bool) -> None:
     assert {"learning_rate", "batch_size", "tau", "net_width", "net_depth", "noise_std", "noise_decay_fraction"} <= params
     assert ("squash" in params) == (algo != "naf")
     assert ("create_graph" in params) == (algo == "gb_bnaf")
-    options = {"n_steps", "n_value_networks", "hjb_weight", "average_tau"}  # the problem is known: HJB is searched
+    # The problem is known: HJB is searched.
+    options = {"n_steps", "n_value_networks", "hjb_weight", "average_tau", "lr_schedule"}
     assert options <= params if search_options else not options & params
     for trial in trials:  # GB-BNAF's centre penalty only with the loss through grad_x V
         assert ("centre_penalty" in trial.params) == (search_options and trial.params["create_graph"])

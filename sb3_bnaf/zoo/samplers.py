@@ -6,6 +6,7 @@ from typing import Any
 
 import optuna
 import yaml
+from rl_zoo3.utils import linear_schedule
 
 from sb3_bnaf.zoo.config import (
     DECAY_KEYS,
@@ -38,7 +39,8 @@ def set_tuning_budget(episodes: int | None) -> None:
 def set_search_options(enabled: bool, has_problem: bool = True) -> None:
     """Whether the samplers also search the options beyond the paper (off: the paper's settings only).
 
-    :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty``, ``average_tau`` and ``hjb_weight``.
+    :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty``, ``average_tau``, ``hjb_weight``
+        and ``lr_schedule`` (the learning rate constant or decaying linearly to 0).
     :param has_problem: whether the environment exposes its problem (``hjb_weight`` is searched only then).
     """
     global _search_options, _search_hjb
@@ -58,6 +60,8 @@ def _suggest_options(trial: optuna.Trial, params: dict[str, Any], free_centre: b
         params["hjb_weight"] = trial.suggest_categorical("hjb_weight", [0.0, 0.1, 1.0])
     # 0: no averaged network (the policy acts with the online one).
     params["average_tau"] = trial.suggest_categorical("average_tau", [0.0, 0.01, 0.05])
+    # "linear": the Zoo's lin_<rate>, down to 0 at the run's end (a final policy that has stopped moving).
+    params["lr_schedule"] = trial.suggest_categorical("lr_schedule", ["constant", "linear"])
 
 
 def _suggest_common(trial: optuna.Trial) -> dict[str, Any]:
@@ -89,8 +93,11 @@ def convert_naf_params(params: dict[str, Any]) -> dict[str, Any]:
     average_tau = params.pop("average_tau", 0.0)
     if average_tau:  # 0.0: the paper's acting network (average_tau=None)
         policy_kwargs["average_tau"] = average_tau
+    learning_rate = params.pop("learning_rate")
+    if params.pop("lr_schedule", "constant") == "linear":
+        learning_rate = f"lin_{learning_rate}"  # as a hyperparameter file writes it
     hyperparams = {
-        "learning_rate": params.pop("learning_rate"),
+        "learning_rate": learning_rate,
         "batch_size": int(params["batch_size"]),
         "learning_starts": int(params.pop("batch_size")),
         "tau": params.pop("tau"),
@@ -106,6 +113,8 @@ def convert_naf_params(params: dict[str, Any]) -> dict[str, Any]:
 def _to_model_kwargs(hyperparams: dict[str, Any], n_actions: int) -> dict[str, Any]:
     """File-level entries -> constructor arguments: the noise keys become an ``action_noise``."""
     kwargs = dict(hyperparams)
+    if isinstance(kwargs["learning_rate"], str):  # "lin_<rate>", as the Zoo reads it from a file
+        kwargs["learning_rate"] = linear_schedule(kwargs["learning_rate"].removeprefix("lin_"))
     decay_episodes = resolve_decay_episodes(kwargs, _tuning_budget_episodes, "sampled hyperparameters")
     kwargs["action_noise"] = make_decaying_noise(n_actions, kwargs["noise_std"], decay_episodes)
     for key in ("noise_type", "noise_std", *DECAY_KEYS):
