@@ -4,6 +4,9 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 # Pinned here (not in setup.cfg) so that pip takes the CPU build and no multi-GB CUDA wheel.
 TORCH_PIN ?= torch==2.13.0
+# pytest-xdist processes for the tests (auto: one per core): most tests are single-threaded Python, so
+# two processes on the 2-core CI machine keep the suite within its 15 minutes.
+TEST_WORKERS ?= auto
 # The oldest torch the package supports (setup.cfg's floor, stable-baselines3 2.9's own): its tests run in
 # a second venv. No CPU-only build of it is on PyPI, so this is a CUDA build (run on the CPU; its size below).
 OLDEST_TORCH ?= torch==2.8.0
@@ -49,13 +52,13 @@ $(OLDEST_VENV)/.installed: setup.cfg pyproject.toml
 test-oldest-torch: install-oldest-torch
 	@if [ -e $(OLDEST_VENV)/.skipped ]; then echo "SKIPPED: tests on $(OLDEST_TORCH) (not enough disk, see above)"; exit 0; fi; \
 	$(OLDEST_VENV)/bin/python -c "import torch; print('oldest supported torch:', torch.__version__)" && \
-	$(OLDEST_VENV)/bin/python -m pytest -q -p no:cacheprovider $(OLDEST_TORCH_TESTS)
+	$(OLDEST_VENV)/bin/python -m pytest -q -p no:cacheprovider -n $(TEST_WORKERS) $(OLDEST_TORCH_TESTS)
 
 lint: install
 	$(PY) -m ruff check sb3_bnaf tests benchmarks examples
 
 test: lint
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n $(TEST_WORKERS)
 
 train: install
 	$(PY) -m sb3_bnaf.main_job
