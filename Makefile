@@ -4,11 +4,10 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 # Pinned here (not in setup.cfg) so that pip takes the CPU build and no multi-GB CUDA wheel.
 TORCH_PIN ?= torch==2.13.0
-# pytest-xdist processes for the tests; 0 (the default): all in this one process. On the 2-core CI
-# machine two processes did not pay: the main suite took 16:24 with -n auto on an Intel Xeon VM
-# against 12:47 in one process on an AMD EPYC VM (two machines, one run each); TEST_WORKERS=auto is
-# for machines with more cores.
-TEST_WORKERS ?= 0
+# pytest-xdist processes for the tests (auto: one per core; 0: all in this one process). Measured in
+# fresh-clone CI runs on the 2-core Intel Xeon VM: the main suite took 16:24 with -n auto, and in one
+# process it had done only 52 % after 14 minutes (about 27 projected): most tests are single-threaded.
+TEST_WORKERS ?= auto
 # The oldest torch the package supports (setup.cfg's floor, stable-baselines3 2.9's own): its tests run in
 # a second venv. No CPU-only build of it is on PyPI, so this is a CUDA build (run on the CPU; its size below).
 OLDEST_TORCH ?= torch==2.8.0
