@@ -4,9 +4,10 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 # Pinned here (not in setup.cfg) so that pip takes the CPU build and no multi-GB CUDA wheel.
 TORCH_PIN ?= torch==2.13.0
-# pytest-xdist processes for the tests (auto: one per core; 0: all in this one process). Measured in
-# fresh-clone CI runs on the 2-core Intel Xeon VM: the main suite took 16:24 with -n auto, and in one
-# process it had done only 52 % after 14 minutes (about 27 projected): most tests are single-threaded.
+# pytest-xdist processes for the tests (auto: one per core; 0: all in this one process). Each test process
+# and the processes tests start use one compute thread (tests/conftest.py): with torch's default two
+# threads per process the main suite took 16:24 in a fresh-clone CI run on the 2-core Intel Xeon VM; with
+# one, 8:11 on the 2-core AMD EPYC VM (409 passed, 1 skipped).
 TEST_WORKERS ?= auto
 # The oldest torch the package supports (setup.cfg's floor, stable-baselines3 2.9's own): its tests run in
 # a second venv. No CPU-only build of it is on PyPI, so this is a CUDA build (run on the CPU; its size below).
