@@ -7,7 +7,8 @@ TORCH_PIN ?= torch==2.13.0
 # pytest-xdist processes for the tests (auto: one per core; 0: all in this one process). Each test process
 # and the processes tests start use one compute thread (tests/conftest.py): with torch's default two
 # threads per process the main suite took 16:24 in a fresh-clone CI run on the 2-core Intel Xeon VM; with
-# one, 8:11 on the 2-core AMD EPYC VM (409 passed, 1 skipped).
+# one, a fresh-clone `bash .ci/run` on the 2-core AMD EPYC VM took 8:50 in all (2026-12-18): main suite
+# 6:58 (409 passed, 1 skipped), the oldest-torch tests 32 s (188 passed, 1 skipped).
 TEST_WORKERS ?= auto
 # The oldest torch the package supports (setup.cfg's floor, stable-baselines3 2.9's own): its tests run in
 # a second venv. No CPU-only build of it is on PyPI, so this is a CUDA build (run on the CPU; its size below).
