@@ -2,8 +2,8 @@
 
 ``make test`` runs one pytest-xdist process per core, and some tests start processes of their own
 (Zoo workers, benchmark workers, subprocess VecEnvs). torch's and OpenBLAS's threads spin while they
-wait for each other, so with more threads than cores the small networks here get an order of
-magnitude slower: measured on the 2-core AMD EPYC VM, two copies of
+wait for each other, so with more threads than cores the small networks here get 5-9 times
+slower: measured on the 2-core AMD EPYC VM, two copies of
 ``test_learn_predict_save_load_continue[BNAF]`` at once took 25-26 s each with torch's default
 2 threads and 2.9-4.6 s each with 1. The variables are set before torch and numpy are imported, so
 processes started by tests inherit them; a value already in the environment is kept (run
