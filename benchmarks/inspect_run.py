@@ -5,7 +5,8 @@
 For each run directory of ``python -m sb3_bnaf.benchmark`` (its ``model.zip``), plays the greedy
 episode and prints: the return, the fraction of steps whose greedy action is within 1 % of the
 box's half-range of a bound, and how far the centre mu~ lies outside the box (in half-ranges; for
-NAF the centre is the greedy action and never leaves it; DDPG has no centre).
+NAF the centre is the greedy action and never leaves it; DDPG has no centre), and the greedy
+control's total variation sum_i |u_{i+1} - u_i| (how much it chatters; the benchmark's CSV has it too).
 It also prints the critic's value of the initial state z, V(z) = max_u Q(z, u) (DDPG: Q(z, pi(z))),
 against the return the greedy policy actually gets from z. Every reward of these problems is <= 0,
 so V(z) > 0 is over-optimism by construction; V(z) close to the return means a critic that is right
@@ -29,6 +30,7 @@ import torch as th
 from stable_baselines3 import DDPG
 
 import sb3_bnaf  # noqa: F401  (registers the environments)
+from sb3_bnaf.common.evaluation import total_variation
 from sb3_bnaf.optimal import solve
 from sb3_bnaf.zoo import ALGO_CLASSES
 
@@ -83,16 +85,18 @@ def inspect(run_dir: Path) -> dict[str, float]:
         greedy_return=total,
         initial_value=initial_value,
         saturated_fraction=float(np.mean(saturated(np.array(greedy_actions), low, high))),
+        total_variation=total_variation(np.array(greedy_actions)),
         centre_max_half_ranges=float(np.max(outside)),
         centre_median_half_ranges=float(np.median(outside)),
     )
 
 
-def optimal_saturation(env_id: str) -> tuple[float, float]:
-    """J* as found by ``solve`` now, and the fraction of its steps whose control is at a bound."""
+def optimal_saturation(env_id: str) -> tuple[float, float, float]:
+    """J* as found by ``solve`` now, the fraction of its steps whose control is at a bound, and its total variation."""
     solution = solve(env_id)
     space = gym.make(env_id).action_space
-    return solution.value, float(np.mean(saturated(solution.controls, space.low, space.high)))
+    fraction = float(np.mean(saturated(solution.controls, space.low, space.high)))
+    return solution.value, fraction, total_variation(solution.controls)
 
 
 def main() -> None:
@@ -104,12 +108,15 @@ def main() -> None:
     if unknown:
         parser.error(f"not a benchmark run directory (no checkpoint.json and model.zip): {', '.join(unknown)}")
     env_ids = {run: checkpoint_row(run)["env"] for run in args.runs}
-    print("| run | episode | greedy return | V(z) | steps saturated | max abs(mu~ - c)/s | median abs(mu~ - c)/s |")
-    print("|---|---|---|---|---|---|---|")
+    print(
+        "| run | episode | greedy return | V(z) | steps saturated | total variation | max abs(mu~ - c)/s "
+        "| median abs(mu~ - c)/s |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
     for env_id in dict.fromkeys(env_ids.values()):
         if not args.no_optimal:
-            value, fraction = optimal_saturation(env_id)
-            print(f"| optimal {env_id} | - | {value:.4f} | - | {fraction:.0%} | - | - |")
+            value, fraction, variation = optimal_saturation(env_id)
+            print(f"| optimal {env_id} | - | {value:.4f} | - | {fraction:.0%} | {variation:.3f} | - | - |")
         for run_dir in (run for run in args.runs if env_ids[run] == env_id):
             r = inspect(run_dir)
             cells = [
@@ -118,6 +125,7 @@ def main() -> None:
                 f"{r['greedy_return']:.4f}",
                 f"{r['initial_value']:.4f}",
                 f"{r['saturated_fraction']:.0%}",
+                f"{r['total_variation']:.3f}",
                 *("-" if np.isnan(r[key]) else f"{r[key]:.2f}" for key in CENTRE_KEYS),
             ]
             print("| " + " | ".join(cells) + " |", flush=True)

@@ -9,13 +9,16 @@ seeds at the last episode they all reached: the median final greedy return, its 
 interquartile mean (IQM) with its 95 % stratified bootstrap interval, the IQM of the normalised
 score (J - J_0)/(J* - J_0) (J_0: the zero control's return), and the median of each run's
 best-evaluated return (the checkpoint a user would deploy: on these deterministic problems its
-return is exact). Then, per problem, the probability that the best method of the BNAF family beats
-DDPG, TD3 and SAC, and a figure of the gap J* - J over episodes (log axis: IQM line, interval band).
+return is exact), and, where the CSV records it, the median total variation sum_i |u_{i+1} - u_i| of
+the final greedy control beside that of the optimal control (how much the greedy control chatters).
+Then, per problem, the probability that the best method of the BNAF family beats DDPG, TD3 and
+SAC, and a figure of the gap J* - J over episodes (log axis: IQM line, interval band).
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -26,6 +29,7 @@ import yaml
 
 from sb3_bnaf.analysis import iqm, normalised_score, probability_of_improvement, stratified_bootstrap_interval
 from sb3_bnaf.benchmark import PAPER_ENVS, PEER_ALGOS, TARGET_GAPS, read_rows
+from sb3_bnaf.common.evaluation import total_variation
 from sb3_bnaf.common.plotting import save_figure
 
 FAMILY = ("naf", "bnaf", "rb_bnaf", "gb_bnaf")
@@ -56,17 +60,34 @@ def zero_control_return(env_id: str) -> float:
     return total
 
 
-def load_runs(
-    experiments: dict[str, Path], seeds: list[int], keep: set[tuple[str, str]] | None = None
-) -> dict[tuple[str, Method], dict[int, dict[int, float]]]:
-    """Per (problem, method): seed -> {episode: greedy return}, for the selected seeds (and (algo, env) pairs) only."""
-    runs: dict[tuple[str, Method], dict[int, dict[int, float]]] = {}
+Runs = dict[tuple[str, Method], dict[int, dict[int, float]]]
+
+
+def load_runs(experiments: dict[str, Path], seeds: list[int], keep: set[tuple[str, str]] | None = None) -> tuple[Runs, Runs]:
+    """Per (problem, method): seed -> {episode: greedy return}, and the same for the greedy control's total variation.
+
+    Only the selected seeds (and (algo, env) pairs); a CSV from before the total variation was
+    recorded adds nothing to the second.
+    """
+    runs: Runs = {}
+    variations: Runs = {}
     for name, csv_path in experiments.items():
         for row in read_rows(csv_path):
             if row["seed"] in seeds and (keep is None or (row["algo"], row["env"]) in keep):
                 key = (row["env"], Method(name, row["algo"]))
                 runs.setdefault(key, {}).setdefault(row["seed"], {})[row["episode"]] = row["greedy_return"]
-    return runs
+                if row["total_variation"] is not None:
+                    variations.setdefault(key, {}).setdefault(row["seed"], {})[row["episode"]] = row["total_variation"]
+    return runs, variations
+
+
+@functools.cache
+def optimal_total_variation(env_id: str) -> float:
+    """The total variation of the optimal control (``sb3_bnaf.optimal.solve`` at its defaults, 10-80 s)."""
+    from sb3_bnaf.optimal import solve
+
+    print(f"Solving {env_id} for the optimal control's total variation ...", flush=True)
+    return total_variation(solve(env_id).controls)
 
 
 def furthest_seeds(by_seed: dict[int, dict[int, float]]) -> dict[int, dict[int, float]]:
@@ -75,16 +96,23 @@ def furthest_seeds(by_seed: dict[int, dict[int, float]]) -> dict[int, dict[int, 
     return {seed: evaluations for seed, evaluations in by_seed.items() if max(evaluations) == last}
 
 
-def summarise(by_seed: dict[int, dict[int, float]], optimum: float, zero: float) -> dict[str, Any]:
+def summarise(
+    by_seed: dict[int, dict[int, float]], optimum: float, zero: float, variations: dict[int, dict[int, float]] | None = None
+) -> dict[str, Any]:
     """The statistics of one method on one problem at its furthest episode, over the seeds that reached it.
 
     A seed behind the others (an unfinished or stopped run) is left out, as the benchmark's report does.
+    ``variations`` (seed -> {episode: total variation}) gives the median total variation of the final
+    greedy controls, None unless every seed has it at its final evaluation.
     """
     by_seed = furthest_seeds(by_seed)
     last = max(next(iter(by_seed.values())))
     finals = np.array([evaluations[max(e for e in evaluations if e <= last)] for evaluations in by_seed.values()])
     best = np.array([max(v for e, v in evaluations.items() if e <= last) for evaluations in by_seed.values()])
     low, high = stratified_bootstrap_interval({"task": finals})
+    final_variations = [
+        (variations or {}).get(seed, {}).get(max(e for e in evaluations if e <= last)) for seed, evaluations in by_seed.items()
+    ]
     return dict(
         episode=last,
         seeds=len(finals),
@@ -94,6 +122,7 @@ def summarise(by_seed: dict[int, dict[int, float]], optimum: float, zero: float)
         normalised=iqm(normalised_score(finals, zero, optimum)),
         best_median=float(np.median(best)),
         finals=finals,
+        variation=None if None in final_variations else float(np.median(final_variations)),
     )
 
 
@@ -142,7 +171,7 @@ def report(
     """IMPROVED.md (and a figure per problem beside it); returns its text. ``keep``: only these (algo, env) pairs."""
     from sb3_bnaf.optimal import reference_value
 
-    runs = load_runs(experiments, seeds, keep)
+    runs, variations = load_runs(experiments, seeds, keep)
     settings = settings or {}
     out.parent.mkdir(parents=True, exist_ok=True)
     lines = [
@@ -153,33 +182,44 @@ def report(
         "reached it): the "
         "median final greedy return, its gap to J*, the interquartile mean (IQM) with its 95 % stratified bootstrap "
         "interval, the IQM of the normalised score (J − J₀)/(J* − J₀) (J₀: the zero control u ≡ 0; 1 is the optimum), "
-        "and the median of each run's best-evaluated return (the checkpoint a user would deploy).",
+        "the median of each run's best-evaluated return (the checkpoint a user would deploy), and the median total "
+        "variation Σ|u_{i+1} − u_i| of the final greedy control (TV; – where the CSV predates it) with the optimal "
+        "control's TV below each problem.",
         "",
     ]
     if settings:
         lines += ["| experiment | settings |", "|---|---|", *(f"| {k} | {v} |" for k, v in settings.items()), ""]
     lines += [
-        "| problem | J* | method | episode | seeds | median | gap | IQM [95 % CI] | normalised IQM | best-evaluated median |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| problem | J* | method | episode | seeds | median | gap | IQM [95 % CI] | normalised IQM | best-evaluated median "
+        "| final TV median |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     figures: list[str] = []
     comparisons = ["", "## The best of the family against the baselines", ""]
     comparisons += [
-        "| problem | best of the family | its median gap | target | met | P(beats ddpg) | P(beats td3) | P(beats sac) |"
+        "| problem | best of the family | its median gap | target | met | its TV / optimal TV | P(beats ddpg) "
+        "| P(beats td3) | P(beats sac) |"
     ]
-    comparisons += ["|---|---|---|---|---|---|---|---|"]
+    comparisons += ["|---|---|---|---|---|---|---|---|---|"]
+    optimal_variations: list[str] = []
     for env_id in PAPER_ENVS:
         env_runs = {method: by_seed for (env, method), by_seed in runs.items() if env == env_id}
         if not env_runs:
             continue
         optimum, zero = reference_value(env_id), zero_control_return(env_id)
-        stats = {method: summarise(by_seed, optimum, zero) for method, by_seed in env_runs.items()}
+        stats = {
+            method: summarise(by_seed, optimum, zero, variations.get((env_id, method))) for method, by_seed in env_runs.items()
+        }
+        optimal_tv = None
+        if any(s["variation"] is not None for s in stats.values()):
+            optimal_tv = optimal_total_variation(env_id)
+            optimal_variations.append(f"{env_id}: {optimal_tv:.3f}")
         for method in sorted(stats, key=lambda m: -stats[m]["median"]):
             s = stats[method]
             lines.append(
                 f"| {env_id} | {optimum:.4f} | {method.label} | {s['episode']} | {s['seeds']} | {s['median']:.4f} | "
                 f"{optimum - s['median']:.4f} | {s['iqm']:.4f} [{s['interval'][0]:.4f}, {s['interval'][1]:.4f}] | "
-                f"{s['normalised']:.3f} | {s['best_median']:.4f} |"
+                f"{s['normalised']:.3f} | {s['best_median']:.4f} | {_number(s['variation'], '.3f')} |"
             )
         # The best of the family at the furthest episode run (a run stopped early cannot win by its early score).
         furthest = max((stats[m]["episode"] for m in stats if m.algo in FAMILY), default=None)
@@ -196,16 +236,29 @@ def report(
                 other = max(others, key=lambda m: stats[m]["median"])
                 p = probability_of_improvement({"t": stats[best]["finals"]}, {"t": stats[other]["finals"]})
                 against.append(f"{p:.2f}")
+            ratio = None if stats[best]["variation"] is None or not optimal_tv else stats[best]["variation"] / optimal_tv
             comparisons.append(
                 f"| {env_id} | {best.label} | {gap:.4f} | {TARGET_GAPS[env_id]:.2f} | "
-                f"{'yes' if gap <= TARGET_GAPS[env_id] else 'no'} | {' | '.join(against)} |"
+                f"{'yes' if gap <= TARGET_GAPS[env_id] else 'no'} | {_number(ratio, '.2f')} | {' | '.join(against)} |"
             )
         figure = out.parent / f"improved_{env_id.split('/')[-1]}.png"
         gap_figure(env_id, env_runs, optimum, figure)
         figures.append(f"![{env_id}: the gap to J* over episodes]({figure.name})")
+    if optimal_variations:
+        lines += [
+            "",
+            "The optimal control's total variation (`sb3_bnaf.optimal.solve` at its defaults): "
+            + "; ".join(optimal_variations)
+            + ".",
+        ]
     text = "\n".join([*lines, *comparisons, "", *figures]) + "\n"
     out.write_text(text)
     return text
+
+
+def _number(value: float | None, spec: str) -> str:
+    """``value`` formatted with ``spec``, or – where it is unknown."""
+    return "–" if value is None else format(value, spec)
 
 
 def _relative(path: Path) -> str:

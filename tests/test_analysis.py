@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from sb3_bnaf.analysis import iqm, normalised_score, probability_of_improvement, stratified_bootstrap_interval
-from sb3_bnaf.improved_report import main, zero_control_return
+from sb3_bnaf.improved_report import main, optimal_total_variation, zero_control_return
 
 
 def test_iqm_is_the_mean_of_the_middle_half():
@@ -60,11 +60,13 @@ def test_report_from_two_experiments(tmp_path):
     for name, offsets, episodes in experiments:
         with open(tmp_path / f"{name}.csv", "w", newline="") as f:
             writer = csv.writer(f)
-            writer.writerow(["algo", "env", "seed", "episode", "greedy_return"])
+            # The "better" CSV records the greedy control's total variation (seed 5: 1, 6: 2, 7: 3); the others predate it.
+            writer.writerow(["algo", "env", "seed", "episode", "greedy_return"] + ["total_variation"] * (name == "better"))
             for algo, level in offsets.items():
                 for seed in (5, 6, 7):
                     for episode in episodes:
-                        writer.writerow([algo, env, seed, episode, level - 0.01 * seed - (40 - episode) / 40])
+                        tv = [float(seed - 4)] * (name == "better")
+                        writer.writerow([algo, env, seed, episode, level - 0.01 * seed - (40 - episode) / 40, *tv])
     (tmp_path / "experiments.yml").write_text(
         "paper:\n  csv: paper.csv\n  settings: the authors'\nbetter:\n  csv: better.csv\n  settings: an option\n"
         "stopped:\n  csv: stopped.csv\n  settings: stopped early\n"
@@ -77,6 +79,13 @@ def test_report_from_two_experiments(tmp_path):
     assert f"| {env} | " in text and "bnaf (better) | 40 | 3 | -0.1100 |" in text
     assert f"| {env} | bnaf (better) | " in text.split("against the baselines")[1]
     assert "| 1.00 | – | – |" in text
+    # The total variation: the median over the seeds where recorded, – where not, and its ratio to the optimal control's.
+    rows = {line.split(" | ")[2]: line for line in text.splitlines() if line.startswith(f"| {env} | -")}
+    assert rows["bnaf (better)"].endswith("| 2.000 |") and rows["bnaf (paper)"].endswith("| – |")
+    optimal_tv = optimal_total_variation(env)
+    assert 0.0 < optimal_tv < 2 * 4 * 49  # a control in [-2, 2] over 50 steps cannot vary more
+    assert f"{env}: {optimal_tv:.3f}" in text
+    assert f"| yes | {2.0 / optimal_tv:.2f} | 1.00 |" in text
     with pytest.raises(SystemExit):
         main(["--experiments", str(tmp_path / "experiments.yml"), "--only", "bnaf", "--out", str(out)])
 
@@ -90,3 +99,32 @@ def test_total_variation_and_largest_step_of_a_control_sequence():
     assert total_variation(two_controls) == pytest.approx(0.5 + 0.25 + 0.25 + 0.25)
     assert largest_step(two_controls) == 0.5
     assert total_variation(np.zeros((1, 2))) == 0.0 and largest_step(np.zeros((1, 2))) == 0.0
+
+
+def test_greedy_episode_returns_the_controls_it_played_and_their_return():
+    import gymnasium as gym
+
+    import sb3_bnaf  # noqa: F401  (registers the environments)
+    from sb3_bnaf.common.evaluation import greedy_episode, greedy_return
+
+    class Alternating:
+        """A policy that plays +1.5 and -1.5 in turn (deterministic=True is required)."""
+
+        def __init__(self) -> None:
+            self.calls = 0
+
+        def predict(self, obs, deterministic=False):
+            assert deterministic
+            self.calls += 1
+            return np.array([1.5 if self.calls % 2 else -1.5], dtype=np.float32), None
+
+    value, controls = greedy_episode(Alternating(), "sb3_bnaf/Pendulum-v0")
+    env = gym.make("sb3_bnaf/Pendulum-v0")
+    env.reset()
+    expected, done, i = 0.0, False, 0
+    while not done:
+        _, reward, done, _, _ = env.step(np.array([1.5 if i % 2 == 0 else -1.5], dtype=np.float32))
+        expected, i = expected + reward, i + 1
+    assert controls.shape == (i, 1) and np.all(controls[::2] == 1.5) and np.all(controls[1::2] == -1.5)
+    assert value == pytest.approx(expected, abs=1e-12)
+    assert greedy_return(Alternating(), "sb3_bnaf/Pendulum-v0") == value

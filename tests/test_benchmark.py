@@ -15,6 +15,7 @@ import yaml
 from sb3_bnaf import ControlAffineProblem, register_problem
 from sb3_bnaf.benchmark import (
     RunSpec,
+    append_row,
     final_returns,
     furthest_runs,
     late_median,
@@ -25,6 +26,7 @@ from sb3_bnaf.benchmark import (
     target_lines,
     update_readme,
 )
+from sb3_bnaf.benchmark.runs import drop_rows
 from sb3_bnaf.optimal import reference_value, solve
 
 
@@ -57,7 +59,7 @@ def test_runs_resume_and_report(tmp_path):
     shutil.rmtree(runs / "naf")
     text = csv_path.read_text().splitlines()
     stale = next(i for i, line in enumerate(text) if line.startswith("naf,") and ",2," in line)
-    text[stale] = "naf,sb3_bnaf/Pendulum-v0,0,2,123.000000"  # a marker: the restart must drop this row
+    text[stale] = "naf,sb3_bnaf/Pendulum-v0,0,2,123.000000,"  # a marker: the restart must drop this row
     csv_path.write_text("\n".join(text) + "\n")
     run(RunSpec("naf", "sb3_bnaf/Pendulum-v0", 0, episodes=4, eval_every=2), csv_path, runs)
     naf_rows = [r for r in read_rows(csv_path) if r["algo"] == "naf"]
@@ -67,7 +69,7 @@ def test_runs_resume_and_report(tmp_path):
     run_all([RunSpec("ddpg", "sb3_bnaf/Pendulum-v0", 0, episodes=2, eval_every=2)], 1, csv_path, runs)
     with open(csv_path) as f:
         header = next(csv.reader(f))
-    assert header == ["algo", "env", "seed", "episode", "greedy_return"]
+    assert header == ["algo", "env", "seed", "episode", "greedy_return", "total_variation"]
     assert {(r["algo"], r["episode"]) for r in read_rows(csv_path)} >= {("ddpg", 0), ("ddpg", 2)}
     # benchmarks/inspect_run.py replays a final checkpoint's greedy episode: it must return the CSV's last row.
     inspect_run = _load_script("inspect_run")
@@ -76,11 +78,38 @@ def test_runs_resume_and_report(tmp_path):
         inspected = inspect_run.inspect(runs / RunSpec(algo, "sb3_bnaf/Pendulum-v0", 0, 4, 2).name)
         assert inspected["episode"] == last["episode"]
         assert inspected["greedy_return"] == pytest.approx(last["greedy_return"], abs=1e-6)
+        # The CSV's total variation is that of the greedy controls inspect_run plays (its own rollout).
+        assert inspected["total_variation"] == pytest.approx(last["total_variation"], abs=1e-5)
         assert 0.0 <= inspected["saturated_fraction"] <= 1.0
     text = report(csv_path, tmp_path / "docs")
     assert "| sb3_bnaf/Pendulum-v0 |" in text and "rb_bnaf" in text and "ddpg" in text
     assert (tmp_path / "docs" / "Pendulum-v0.png").stat().st_size > 10_000
     assert (tmp_path / "docs" / "RESULTS.md").read_text() == text
+
+
+def test_a_csv_from_before_the_total_variation_keeps_its_five_columns(tmp_path):
+    """Rows appended to an old CSV (and one rewritten by a restart) keep its layout; a new CSV gets the sixth column."""
+    old, new = tmp_path / "old.csv", tmp_path / "new.csv"
+    old.write_text("algo,env,seed,episode,greedy_return\nbnaf,sb3_bnaf/VanDerPol-v0,0,0,-3.970407\n")
+    row = dict(algo="bnaf", env="sb3_bnaf/VanDerPol-v0", seed=0, episode=20, greedy_return=-0.5, total_variation=1.25)
+    for path in (old, new):
+        append_row(path, row)
+    assert old.read_text().splitlines()[1:] == [
+        "bnaf,sb3_bnaf/VanDerPol-v0,0,0,-3.970407",
+        "bnaf,sb3_bnaf/VanDerPol-v0,0,20,-0.500000",
+    ]
+    assert [r["total_variation"] for r in read_rows(old)] == [None, None]
+    assert new.read_text().splitlines() == [
+        "algo,env,seed,episode,greedy_return,total_variation",
+        "bnaf,sb3_bnaf/VanDerPol-v0,0,20,-0.500000,1.250000",
+    ]
+    assert read_rows(new)[0]["total_variation"] == 1.25
+    # A restart from scratch rewrites the file without the run's rows, in the file's own layout.
+    assert drop_rows(old, RunSpec("bnaf", "sb3_bnaf/VanDerPol-v0", 0, 1000, 20)) == 2
+    assert old.read_text() == "algo,env,seed,episode,greedy_return\n"
+    (tmp_path / "odd.csv").write_text("algo,env,seed,episode,return\n")
+    with pytest.raises(ValueError, match="unknown columns"):
+        append_row(tmp_path / "odd.csv", row)
 
 
 class InterruptAt:

@@ -9,7 +9,8 @@ project's ``hyperparams/<algo>.yml`` (the same code path as ``python -m sb3_bnaf
 trained by SB3's ``learn``. Every ``--eval-every`` episodes (and before training) the greedy policy
 plays one deterministic episode; the problems are deterministic, so one episode is its exact
 return. Each evaluation is appended to ``benchmarks/results/paper.csv``
-(``algo,env,seed,episode,greedy_return``) right after the run's checkpoint (model, replay buffer,
+(``algo,env,seed,episode,greedy_return,total_variation``, the last the greedy control's sum of
+|u_{i+1} - u_i|; a CSV from before it keeps its five columns) right after the run's checkpoint (model, replay buffer,
 noise and random state, taken between two steps) is written, so an interrupted benchmark loses
 at most the episodes since the last checkpoint of each run in progress; a rerun skips finished
 runs and resumes the others, each as if it had not been interrupted. A run whose final row is in

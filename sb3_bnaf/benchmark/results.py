@@ -24,7 +24,12 @@ PEER_ALGOS = ("td3", "sac")
 BENCHMARK_ALGOS = (*PAPER_ALGOS, *PEER_ALGOS)
 
 
-CSV_FIELDS = ("algo", "env", "seed", "episode", "greedy_return")
+CSV_FIELDS = ("algo", "env", "seed", "episode", "greedy_return", "total_variation")
+
+
+#: The columns of CSVs written before the greedy control's total variation was recorded (issue #17):
+#: rows appended to such a file keep its columns, so one file never mixes the two layouts.
+LEGACY_CSV_FIELDS = CSV_FIELDS[:5]
 
 
 DEFAULT_CSV = Path("benchmarks/results/paper.csv")
@@ -59,7 +64,10 @@ def csv_lock(path: Path) -> Iterator[None]:
 
 
 def read_rows(csv_path: Path) -> list[dict[str, Any]]:
-    """The CSV's rows with typed values (an absent file has none)."""
+    """The CSV's rows with typed values (an absent file has none).
+
+    ``total_variation`` is the greedy control's sum_i |u_{i+1} - u_i|, None where the CSV predates it.
+    """
     if not csv_path.exists():
         return []
     with open(csv_path, newline="") as f:
@@ -70,9 +78,31 @@ def read_rows(csv_path: Path) -> list[dict[str, Any]]:
                 seed=int(r["seed"]),
                 episode=int(r["episode"]),
                 greedy_return=float(r["greedy_return"]),
+                total_variation=float(r["total_variation"]) if r.get("total_variation") else None,
             )
             for r in csv.DictReader(f)
         ]
+
+
+def csv_fields(csv_path: Path) -> tuple[str, ...]:
+    """The columns of the CSV at ``csv_path`` (:data:`CSV_FIELDS` for a new or empty file)."""
+    if not csv_path.exists() or csv_path.stat().st_size == 0:
+        return CSV_FIELDS
+    with open(csv_path, newline="") as f:
+        header = tuple(next(csv.reader(f)))
+    if header not in (CSV_FIELDS, LEGACY_CSV_FIELDS):
+        raise ValueError(f"{csv_path}: unknown columns {header}; expected {CSV_FIELDS} or {LEGACY_CSV_FIELDS}")
+    return header
+
+
+def format_row(row: dict[str, Any], fields: tuple[str, ...]) -> dict[str, Any]:
+    """``row`` as written to a CSV with ``fields``: returns with 6 decimals, an absent total variation empty."""
+    out = {name: row.get(name) for name in fields}
+    out["greedy_return"] = f"{row['greedy_return']:.6f}"
+    if "total_variation" in fields:
+        tv = row.get("total_variation")
+        out["total_variation"] = "" if tv is None else f"{tv:.6f}"
+    return out
 
 
 def append_row(csv_path: Path, row: dict[str, Any]) -> None:
@@ -81,12 +111,13 @@ def append_row(csv_path: Path, row: dict[str, Any]) -> None:
         key = (row["algo"], row["env"], int(row["seed"]), int(row["episode"]))
         if any((r["algo"], r["env"], r["seed"], r["episode"]) == key for r in read_rows(csv_path)):
             return
+        fields = csv_fields(csv_path)
         new = not csv_path.exists() or csv_path.stat().st_size == 0
         with open(csv_path, "a", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=CSV_FIELDS)
+            writer = csv.DictWriter(f, fieldnames=fields)
             if new:
                 writer.writeheader()
-            writer.writerow({**row, "greedy_return": f"{row['greedy_return']:.6f}"})
+            writer.writerow(format_row(row, fields))
             f.flush()
             os.fsync(f.fileno())
 

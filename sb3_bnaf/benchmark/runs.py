@@ -21,8 +21,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from sb3_bnaf.benchmark.results import CSV_FIELDS, append_row, csv_lock, read_rows
-from sb3_bnaf.common.evaluation import greedy_return
+from sb3_bnaf.benchmark.results import append_row, csv_fields, csv_lock, format_row, read_rows
+from sb3_bnaf.common.evaluation import greedy_episode, total_variation
 
 
 @dataclass(frozen=True)
@@ -66,14 +66,15 @@ def drop_rows(csv_path: Path, spec: RunSpec) -> int:
         return 0
     with csv_lock(csv_path):
         rows = read_rows(csv_path)
+        fields = csv_fields(csv_path)
         kept = [r for r in rows if (r["algo"], r["env"], r["seed"]) != (spec.algo, spec.env_id, spec.seed)]
         if len(kept) == len(rows):
             return 0
         tmp = csv_path.with_suffix(".tmp")
         with open(tmp, "w", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=CSV_FIELDS)
+            writer = csv.DictWriter(f, fieldnames=fields)
             writer.writeheader()
-            writer.writerows({**r, "greedy_return": f"{r['greedy_return']:.6f}"} for r in kept)
+            writer.writerows(format_row(r, fields) for r in kept)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, csv_path)
@@ -203,13 +204,15 @@ def train_run(spec: RunSpec, run_dir: Path, report_row: Callable[[dict[str, Any]
         )
 
     def evaluation(model: Any, episode: int) -> dict[str, Any]:
-        """The CSV row of the model's greedy return after ``episode`` episodes."""
+        """The CSV row of the greedy episode after ``episode`` episodes: its return and its control's total variation."""
+        value, controls = greedy_episode(model, spec.env_id, **dict(spec.env_kwargs))
         return dict(
             algo=spec.algo,
             env=spec.env_id,
             seed=spec.seed,
             episode=episode,
-            greedy_return=greedy_return(model, spec.env_id, **dict(spec.env_kwargs)),
+            greedy_return=value,
+            total_variation=total_variation(controls),
         )
 
     episode = 0 if meta is None else meta["episode"]

@@ -8,8 +8,8 @@ import gymnasium as gym
 import numpy as np
 
 
-def greedy_return(model: Any, env: str | gym.Env, **env_kwargs: Any) -> float:
-    """The return of one episode of the greedy (deterministic) policy.
+def greedy_episode(model: Any, env: str | gym.Env, **env_kwargs: Any) -> tuple[float, np.ndarray]:
+    """The return and the controls of one episode of the greedy (deterministic) policy.
 
     On this package's problems the dynamics and the initial state are deterministic, so one
     episode is the policy's exact return.
@@ -20,17 +20,28 @@ def greedy_return(model: Any, env: str | gym.Env, **env_kwargs: Any) -> float:
         Anything with SB3's ``predict(obs, deterministic=True)``.
     env:
         A gymnasium id (made with ``env_kwargs``) or an environment (reset here).
+
+    Returns
+    -------
+    tuple[float, numpy.ndarray]
+        The return and the actions the environment was given, shape ``(k, m)`` for k steps.
     """
     if isinstance(env, str):
         env = gym.make(env, **env_kwargs)
     obs, _ = env.reset()
-    total, done = 0.0, False
+    total, done, controls = 0.0, False, []
     while not done:
         action, _ = model.predict(obs, deterministic=True)
+        controls.append(np.asarray(action, dtype=np.float64).reshape(-1))
         obs, reward, terminated, truncated, _ = env.step(action)
         total += float(reward)
         done = terminated or truncated
-    return total
+    return total, np.array(controls)
+
+
+def greedy_return(model: Any, env: str | gym.Env, **env_kwargs: Any) -> float:
+    """The return of one episode of the greedy (deterministic) policy (:func:`greedy_episode`'s first part)."""
+    return greedy_episode(model, env, **env_kwargs)[0]
 
 
 def total_variation(controls: np.ndarray) -> float:
