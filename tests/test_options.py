@@ -247,3 +247,37 @@ def test_policy_acts_with_the_polyak_average_of_the_online_network(tmp_path):
 def test_n_steps_errors(kwargs, match):
     with pytest.raises(ValueError, match=match):
         BNAF("MlpPolicy", ENV_ID, **kwargs)
+
+
+# ------------------------------------------------------------------------------ the time input scaled
+@pytest.mark.parametrize("algo", [BNAF, GBBNAF])
+def test_scale_time_is_the_same_network_with_its_time_weights_divided_by_the_horizon(tmp_path, algo):
+    """Q, V's gradient in x (GB-BNAF's centre) and predict() equal a plain network whose first-layer time weights are /T."""
+    scaled = algo("MlpPolicy", ENV_ID, seed=0, policy_kwargs=dict(scale_time=True))
+    plain = algo("MlpPolicy", ENV_ID, seed=1)
+    plain.policy.load_state_dict(scaled.policy.state_dict(), strict=False)  # the same weights, no scale buffer
+    with th.no_grad():
+        for net in (plain.policy.q_net, plain.policy.q_net_target):
+            net.mlp.weights[0][:, 0, :] /= VAN_DER_POL.horizon  # input 0 is the time t
+    rng = np.random.default_rng(0)
+    obs = th.as_tensor(np.column_stack([rng.uniform(0, 11, 16), rng.normal(size=(16, 2))]), dtype=th.float32)
+    actions = th.as_tensor(rng.uniform(-1, 1, (16, 1)), dtype=th.float32)
+    with th.enable_grad():  # GB-BNAF's centre is grad_x V
+        for a, b in ((scaled.policy.q_net, plain.policy.q_net), (scaled.policy.q_net_target, plain.policy.q_net_target)):
+            pa, pb = a(obs), b(obs)
+            th.testing.assert_close(pa.value, pb.value, rtol=1e-5, atol=1e-6)
+            th.testing.assert_close(pa.centre, pb.centre, rtol=1e-4, atol=1e-5)
+            th.testing.assert_close(a.head.q_values(actions, pa), b.head.q_values(actions, pb), rtol=1e-5, atol=1e-6)
+    # predict() (the numpy fast path for BNAF) plays the same actions, also after a save and a load.
+    expected, _ = plain.predict(obs.numpy(), deterministic=True)
+    np.testing.assert_allclose(scaled.predict(obs.numpy(), deterministic=True)[0], expected, rtol=1e-5, atol=1e-6)
+    scaled.save(tmp_path / "m.zip")
+    loaded = algo.load(tmp_path / "m.zip")
+    assert loaded.policy.scale_time
+    np.testing.assert_allclose(loaded.predict(obs.numpy(), deterministic=True)[0], expected, rtol=1e-5, atol=1e-6)
+    # Off by default; a non-boolean or a missing problem is refused.
+    assert plain.policy.q_net.observation_scale is None and not plain.policy.scale_time
+    with pytest.raises(ValueError, match="scale_time must be True or False"):
+        algo("MlpPolicy", ENV_ID, policy_kwargs=dict(scale_time=11.0))
+    with pytest.raises(ValueError, match="time_in_observation"):
+        algo("MlpPolicy", ENV_ID, policy_kwargs=dict(scale_time=True, time_in_observation=False))

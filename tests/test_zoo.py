@@ -244,7 +244,15 @@ def test_importing_the_zoo_package_changes_nothing_in_the_zoo() -> None:
 
 
 def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
-    options = dict(n_steps=5, n_value_networks=2, centre_penalty=1e-3, hjb_weight=0.1, average_tau=0.05, lr_schedule="linear")
+    options = dict(
+        n_steps=5,
+        n_value_networks=2,
+        centre_penalty=1e-3,
+        hjb_weight=0.1,
+        average_tau=0.05,
+        lr_schedule="linear",
+        scale_time=True,
+    )
     try:
         set_search_options(True, has_problem=True)
         kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
@@ -257,6 +265,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
             "net_arch": [256, 128],
             "squash": "clip",
             "n_value_networks": 2,
+            "scale_time": True,
             "average_tau": 0.05,
         }
         assert (
@@ -266,6 +275,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert (kwargs["n_steps"], kwargs["centre_penalty"], kwargs["hjb_weight"]) == (5, 1e-3, 0.1)
         model = CLASSES["bnaf"]("MlpPolicy", "sb3_bnaf/VanDerPol-v0", **kwargs)  # the sampled kwargs build a model
         assert model.n_steps == 5 and model.q_net.n_value_networks == 2 and model.hjb_weight == 0.1
+        assert model.policy.scale_time and model.q_net.observation_scale[0] == pytest.approx(1 / 11)
         assert model.lr_schedule(0.5) == learning_rate / 2
         # NAF's centre is in U: no penalty; GB-BNAF's only with create_graph.
         assert "centre_penalty" not in sample_naf_params(_fixed(**options), 1, 1, {})
@@ -273,7 +283,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert "centre_penalty" in sample_gb_bnaf_params(_fixed(squash="tanh", create_graph=True, **options), 1, 1, {})
         set_search_options(True, has_problem=False)  # e.g. Pendulum-v1: no HJB term
         kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
-        assert "hjb_weight" not in kwargs and kwargs["n_steps"] == 5
+        assert "hjb_weight" not in kwargs and "scale_time" not in kwargs["policy_kwargs"] and kwargs["n_steps"] == 5
     finally:
         set_search_options(False)
     kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})

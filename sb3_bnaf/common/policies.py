@@ -75,6 +75,12 @@ class QuadraticPolicy(BasePolicy):
         None (default, the paper's): the greedy policy is the online network's. A number in (0, 1]:
         the policy acts (in rollouts and ``predict()``) with a Polyak average of the online network,
         updated by this coefficient after each gradient step (averaged iterates; not in the paper).
+    scale_time:
+        False (default, the paper's): the networks see the observation [t, x] as it is. True: they
+        see [t / T, x], with T the problem's horizon, so the time input lies in [0, 1] like the
+        states rather than in [0, 11] (Van der Pol); a fixed change of the networks' inputs, so V,
+        grad_x V and the actions stay in the environment's units (not in the paper). Needs the
+        problem and ``time_in_observation``.
     problem:
         A :class:`~sb3_bnaf.problems.ControlAffineProblem`; the algorithms fill it in from the
         environment. RB-BNAF and GB-BNAF read r and g from it.
@@ -109,6 +115,7 @@ class QuadraticPolicy(BasePolicy):
         create_graph: bool = False,
         n_value_networks: int = 1,
         average_tau: float | None = None,
+        scale_time: bool = False,
         problem: Any = None,
         control_cost: Any = None,
         control_matrix: Any = None,
@@ -154,6 +161,14 @@ class QuadraticPolicy(BasePolicy):
         ):
             raise ValueError(f"average_tau must be in (0, 1] or None, got {average_tau!r}")
         self.average_tau = None if average_tau is None else float(average_tau)
+        if not isinstance(scale_time, (bool, np.bool_)):
+            raise ValueError(f"scale_time must be True or False, got {scale_time!r}")
+        if scale_time and (problem is None or not time_in_observation):
+            raise ValueError(
+                "scale_time=True divides the time by the problem's horizon T: it needs the problem and observations "
+                "[t, x] (time_in_observation=True); use an sb3_bnaf/... environment or pass policy_kwargs problem="
+            )
+        self.scale_time = bool(scale_time)
         self.activation_fn = activation_fn
         self.squash = squash
         self.create_graph = create_graph
@@ -204,7 +219,16 @@ class QuadraticPolicy(BasePolicy):
             self.net_arch,
             self.activation_fn,
             self.n_value_networks,
+            self._observation_scale(),
         ).to(self.device)
+
+    def _observation_scale(self) -> np.ndarray | None:
+        """The networks' input factors: 1/T for the time, 1 for the states (``scale_time``), or None."""
+        if not self.scale_time:
+            return None
+        scale = np.ones(int(np.prod(self.observation_space.shape)), dtype=np.float32)
+        scale[0] = 1.0 / float(self.problem.horizon)
+        return scale
 
     def _build(self, lr_schedule: Schedule) -> None:
         self.q_net = self.make_q_net()
@@ -235,6 +259,7 @@ class QuadraticPolicy(BasePolicy):
             create_graph=self.create_graph,
             n_value_networks=self.n_value_networks,
             average_tau=self.average_tau,
+            scale_time=self.scale_time,
             problem=self.problem,
             control_cost=self.control_cost,
             control_matrix=self.control_matrix,

@@ -34,6 +34,10 @@ class QuadraticQNetwork(nn.Module):
     n_value_networks:
         How many V networks (networks 0 to K - 1): with K > 1 the Bellman target takes the
         smallest of their target values (clipped double V, as TD3's critics); V is network 0.
+    observation_scale:
+        None, or a fixed factor per observation component that multiplies the observation before
+        the networks (e.g. 1/T for the time): a change of the networks' inputs only, so V, its
+        gradient in x and the greedy action stay in the environment's own units.
     """
 
     def __init__(
@@ -47,8 +51,13 @@ class QuadraticQNetwork(nn.Module):
         net_arch: list[int],
         activation_fn: type[nn.Module],
         n_value_networks: int = 1,
+        observation_scale: np.ndarray | None = None,
     ) -> None:
         super().__init__()
+        self.observation_scale: th.Tensor | None
+        self.register_buffer(
+            "observation_scale", None if observation_scale is None else th.as_tensor(observation_scale, dtype=th.float32)
+        )
         self.features_extractor = features_extractor
         self.observation_space = observation_space
         self.normalize_images = normalize_images
@@ -82,7 +91,10 @@ class QuadraticQNetwork(nn.Module):
         if self.flat_box_observation:
             # What preprocess_obs does for a Box (a float cast), but to the networks' dtype: a
             # float64 network (e.g. for gradient checks) must not see float32-rounded inputs.
-            return self.features_extractor(obs.to(dtype))
+            obs = obs.to(dtype)
+            if self.observation_scale is not None:
+                obs = obs * self.observation_scale.to(dtype)
+            return self.features_extractor(obs)
         return self.features_extractor(preprocess_obs(obs, self.observation_space, self.normalize_images).to(dtype))
 
     def value(self, obs: th.Tensor) -> th.Tensor:
@@ -117,6 +129,8 @@ class QuadraticQNetwork(nn.Module):
         if not (self._numpy_greedy and self.mlp.accepts_numpy(np.float32) and self.head.low.device.type == "cpu"):
             return None
         features = np.asarray(obs, dtype=np.float32).reshape(len(obs), -1)  # FlattenExtractor, as a view
+        if self.observation_scale is not None:
+            features = features * self.observation_scale.numpy()
         raw_centre = self.mlp.forward_one(features, self._centre_index)  # type: ignore[arg-type]
         return self.head.centre_and_greedy(raw_centre[:, : self.centre_source.num_outputs])[1]
 

@@ -22,11 +22,11 @@ _tuning_budget_episodes: int | None = None
 
 
 #: Whether the samplers also search the options beyond the paper (issue #17), and whether the
-#: environment has a problem (the HJB term needs one); set by the experiment manager of a study.
+#: environment has a problem (the HJB term and the time's scale need one); set by the experiment manager of a study.
 _search_options: bool = False
 
 
-_search_hjb: bool = False
+_search_with_problem: bool = False
 
 
 # ======================================================================================= samplers
@@ -39,12 +39,13 @@ def set_tuning_budget(episodes: int | None) -> None:
 def set_search_options(enabled: bool, has_problem: bool = True) -> None:
     """Whether the samplers also search the options beyond the paper (off: the paper's settings only).
 
-    :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty``, ``average_tau``, ``hjb_weight``
-        and ``lr_schedule`` (the learning rate constant or decaying linearly to 0).
-    :param has_problem: whether the environment exposes its problem (``hjb_weight`` is searched only then).
+    :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty``, ``average_tau``, ``hjb_weight``,
+        ``scale_time`` and ``lr_schedule`` (the learning rate constant or decaying linearly to 0).
+    :param has_problem: whether the environment exposes its problem (``hjb_weight`` and ``scale_time`` are
+        searched only then: the HJB residual needs f, g, q, r, the time's scale the horizon T).
     """
-    global _search_options, _search_hjb
-    _search_options, _search_hjb = bool(enabled), bool(enabled and has_problem)
+    global _search_options, _search_with_problem
+    _search_options, _search_with_problem = bool(enabled), bool(enabled and has_problem)
 
 
 def _suggest_options(trial: optuna.Trial, params: dict[str, Any], free_centre: bool) -> None:
@@ -56,8 +57,9 @@ def _suggest_options(trial: optuna.Trial, params: dict[str, Any], free_centre: b
     # The penalty acts on a centre that may leave U, and GB-BNAF's only with the loss through grad_x V.
     if free_centre and params.get("create_graph", True):
         params["centre_penalty"] = trial.suggest_categorical("centre_penalty", [0.0, 1e-3, 1e-2])
-    if _search_hjb:
+    if _search_with_problem:
         params["hjb_weight"] = trial.suggest_categorical("hjb_weight", [0.0, 0.1, 1.0])
+        params["scale_time"] = trial.suggest_categorical("scale_time", [False, True])
     # 0: no averaged network (the policy acts with the online one).
     params["average_tau"] = trial.suggest_categorical("average_tau", [0.0, 0.01, 0.05])
     # "linear": the Zoo's lin_<rate>, down to 0 at the run's end (a final policy that has stopped moving).
@@ -87,7 +89,7 @@ def convert_naf_params(params: dict[str, Any]) -> dict[str, Any]:
     params = dict(params)
     width, depth = int(params.pop("net_width")), int(params.pop("net_depth"))
     policy_kwargs: dict[str, Any] = {"net_arch": [max(8, width >> layer) for layer in range(depth)]}
-    for key in ("squash", "create_graph", "n_value_networks"):
+    for key in ("squash", "create_graph", "n_value_networks", "scale_time"):
         if key in params:
             policy_kwargs[key] = params.pop(key)
     average_tau = params.pop("average_tau", 0.0)
