@@ -24,3 +24,15 @@ average:
 create_graph:
   csv: ../tuning/gb_create_graph.csv
   settings: "create_graph=True (TUNING.md §3B; the baseline of the GB-BNAF centre penalty)"
+penalty1:
+  csv: screen_penalty1.csv
+  settings: "centre_penalty: 1.0 (100 times the first screen's weight)"
+lr_linear:
+  csv: ../tuning/lr_linear.csv
+  settings: "learning_rate: lin_1e-3 (TUNING.md §3A: Van der Pol seed 0 only, the pendulum seeds 0-4)"
+gs4:
+  csv: screen_gs4.csv
+  settings: "gradient_steps: 4 (four updates per environment step: replay ratio 4)"
+scale_time:
+  csv: screen_scale_time.csv
+  settings: "policy_kwargs scale_time=True (the networks see t/T)"
