@@ -14,7 +14,7 @@ twin:
   settings: "policy_kwargs n_value_networks=2 (clipped double V)"
 penalty:
   csv: screen_penalty.csv
-  settings: "centre_penalty: 0.01 (GB-BNAF with create_graph=True)"
+  settings: "centre_penalty: 0.01 (GB-BNAF with create_graph=True; BNAF / Van der Pol seeds 0-4)"
 hjb:
   csv: screen_hjb.csv
   settings: "hjb_weight: 1.0 (GB-BNAF pendulum: seed 0 only, seed 1 stopped at episode 60)"
@@ -36,3 +36,6 @@ gs4:
 scale_time:
   csv: screen_scale_time.csv
   settings: "policy_kwargs scale_time=True (the networks see t/T)"
+clip:
+  csv: screen_clip.csv
+  settings: "policy_kwargs squash='clip' (the paper's exact maximiser of (19); tanh is its default)"
