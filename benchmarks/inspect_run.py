@@ -7,6 +7,8 @@ episode and prints: the return, the fraction of steps whose greedy action is wit
 box's half-range of a bound, and how far the centre mu~ lies outside the box (in half-ranges; for
 NAF the centre is the greedy action and never leaves it; DDPG has no centre), and the greedy
 control's total variation sum_i |u_{i+1} - u_i| (how much it chatters; the benchmark's CSV has it too).
+With --trajectory EVERY it also prints every EVERY-th step of each greedy episode (t, x, u, mu~, V(s) and
+the return still to come) beside the optimal solution's state and control at that step.
 It also prints the critic's value of the initial state z, V(z) = max_u Q(z, u) (DDPG: Q(z, pi(z))),
 against the return the greedy policy actually gets from z. Every reward of these problems is <= 0,
 so V(z) > 0 is over-optimism by construction; V(z) close to the return means a critic that is right
@@ -64,7 +66,8 @@ def checkpoint_row(run_dir: Path) -> dict[str, Any]:
     return json.loads((run_dir / "checkpoint.json").read_text())["row"]
 
 
-def inspect(run_dir: Path) -> dict[str, float]:
+def inspect(run_dir: Path, steps: list[dict[str, Any]] | None = None) -> dict[str, float]:
+    """The greedy episode's summary; ``steps``, where given, receives one dict per step (t, x, u, mu~, V, reward)."""
     row = checkpoint_row(run_dir)
     model = MODEL_CLASSES[row["algo"]].load(run_dir / "model.zip", device="cpu")
     env = gym.make(row["env"])
@@ -77,7 +80,11 @@ def inspect(run_dir: Path) -> dict[str, float]:
         initial_value = value if initial_value is None else initial_value
         greedy_actions.append(greedy)
         outside.append(np.nan if mu_tilde is None else float(np.max(np.abs(mu_tilde - centre) / half)))
+        if steps is not None:
+            steps.append(dict(obs=obs.copy(), action=greedy, centre=mu_tilde, value=value))
         obs, reward, terminated, truncated, _ = env.step(greedy)
+        if steps is not None:
+            steps[-1]["reward"] = float(reward)
         total += float(reward)
         done = terminated or truncated
     return dict(
@@ -91,9 +98,9 @@ def inspect(run_dir: Path) -> dict[str, float]:
     )
 
 
-def optimal_saturation(env_id: str) -> tuple[float, float, float]:
-    """J* as found by ``solve`` now, the fraction of its steps whose control is at a bound, and its total variation."""
-    solution = solve(env_id)
+def optimal_saturation(env_id: str, solution: Any = None) -> tuple[float, float, float]:
+    """J* as found by ``solve`` now (or ``solution``), the fraction of its steps whose control is at a bound, and its TV."""
+    solution = solve(env_id) if solution is None else solution
     space = gym.make(env_id).action_space
     fraction = float(np.mean(saturated(solution.controls, space.low, space.high)))
     return solution.value, fraction, total_variation(solution.controls)
@@ -103,6 +110,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("runs", nargs="+", type=Path)
     parser.add_argument("--no-optimal", action="store_true", help="skip the optimal rows (each is a solve of 5-25 s)")
+    parser.add_argument(
+        "--trajectory",
+        type=int,
+        default=0,
+        metavar="EVERY",
+        help="also print every EVERY-th step of each greedy episode: state, action, centre, V and the return still to "
+        "come, beside the optimal solution's state and control at that step (without --no-optimal)",
+    )
     args = parser.parse_args()
     unknown = [str(run) for run in args.runs if not (run / "checkpoint.json").is_file() or not (run / "model.zip").is_file()]
     if unknown:
@@ -113,12 +128,17 @@ def main() -> None:
         "| median abs(mu~ - c)/s |"
     )
     print("|---|---|---|---|---|---|---|---|")
+    trajectories: list[tuple[str, list[dict[str, Any]], Any]] = []
     for env_id in dict.fromkeys(env_ids.values()):
+        solution = None
         if not args.no_optimal:
-            value, fraction, variation = optimal_saturation(env_id)
+            solution = solve(env_id)
+            value, fraction, variation = optimal_saturation(env_id, solution)
             print(f"| optimal {env_id} | - | {value:.4f} | - | {fraction:.0%} | {variation:.3f} | - | - |")
         for run_dir in (run for run in args.runs if env_ids[run] == env_id):
-            r = inspect(run_dir)
+            steps: list[dict[str, Any]] = []
+            r = inspect(run_dir, steps)
+            trajectories.append((f"{run_dir.parent.name}/{run_dir.name}", steps, solution))
             cells = [
                 f"{run_dir.parent.name}/{run_dir.name}",
                 str(r["episode"]),
@@ -129,6 +149,28 @@ def main() -> None:
                 *("-" if np.isnan(r[key]) else f"{r[key]:.2f}" for key in CENTRE_KEYS),
             ]
             print("| " + " | ".join(cells) + " |", flush=True)
+    if args.trajectory > 0:
+        for name, steps, solution in trajectories:
+            print_trajectory(name, steps, solution, args.trajectory)
+
+
+def print_trajectory(name: str, steps: list[dict[str, Any]], solution: Any, every: int) -> None:
+    """Every ``every``-th step of a greedy episode: what the agent does and believes, beside the optimal solution."""
+
+    def vector(v: Any) -> str:
+        return "-" if v is None else "(" + ", ".join(f"{x:+.3f}" for x in np.ravel(v)) + ")"
+
+    to_come = np.cumsum([s["reward"] for s in steps][::-1])[::-1]  # the return from step i on
+    print(f"\n{name}: every {every}-th step of the greedy episode")
+    print("| step | t | x | u | mu~ | V(s) | return to come | optimal x | optimal u |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for i in range(0, len(steps), every):
+        s = steps[i]
+        optimal = ("-", "-") if solution is None else (vector(solution.states[i]), vector(solution.controls[i]))
+        print(
+            f"| {i} | {s['obs'][0]:.2f} | {vector(s['obs'][1:])} | {vector(s['action'])} | {vector(s['centre'])} | "
+            f"{s['value']:+.4f} | {to_come[i]:+.4f} | {optimal[0]} | {optimal[1]} |"
+        )
 
 
 if __name__ == "__main__":

@@ -75,7 +75,11 @@ def test_runs_resume_and_report(tmp_path):
     inspect_run = _load_script("inspect_run")
     for algo in ("naf", "ddpg"):
         last = [r for r in read_rows(csv_path) if r["algo"] == algo][-1]
-        inspected = inspect_run.inspect(runs / RunSpec(algo, "sb3_bnaf/Pendulum-v0", 0, 4, 2).name)
+        steps: list = []
+        inspected = inspect_run.inspect(runs / RunSpec(algo, "sb3_bnaf/Pendulum-v0", 0, 4, 2).name, steps)
+        # --trajectory's steps: the whole episode, its rewards add up to the return, its first V is V(z).
+        assert len(steps) == 50 and sum(step["reward"] for step in steps) == pytest.approx(inspected["greedy_return"])
+        assert steps[0]["value"] == inspected["initial_value"] and (steps[0]["centre"] is None) == (algo == "ddpg")
         assert inspected["episode"] == last["episode"]
         assert inspected["greedy_return"] == pytest.approx(last["greedy_return"], abs=1e-6)
         # The CSV's total variation is that of the greedy controls inspect_run plays (its own rollout).
