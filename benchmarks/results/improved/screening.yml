@@ -39,3 +39,6 @@ scale_time:
 clip:
   csv: screen_clip.csv
   settings: "policy_kwargs squash='clip' (the paper's exact maximiser of (19); tanh is its default)"
+noise_floor0.3:
+  csv: screen_noise_floor0.3.csv
+  settings: "noise_final_factor: 0.3 (the noise's factor falls to 0.3, not 0.01)"
