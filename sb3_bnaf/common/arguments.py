@@ -22,6 +22,7 @@ def check_arguments(
     hjb_weight: float,
     n_steps: int,
     optimize_memory_usage: bool,
+    model_actions: int = 0,
 ) -> None:
     """Raise a ``ValueError`` naming the first argument of :class:`~sb3_bnaf.NAF` out of its range.
 
@@ -42,6 +43,8 @@ def check_arguments(
             raise ValueError(f"{name} must be a finite number >= 0 (0: off), got {weight!r}")
     if isinstance(n_steps, bool) or not (isinstance(n_steps, (int, np.integer)) and n_steps >= 1):
         raise ValueError(f"n_steps must be an integer >= 1 (1: the paper's one-step target), got {n_steps!r}")
+    if isinstance(model_actions, bool) or not (isinstance(model_actions, (int, np.integer)) and model_actions >= 0):
+        raise ValueError(f"model_actions must be an integer >= 0 (0: off), got {model_actions!r}")
     if n_steps > 1 and optimize_memory_usage:
         raise ValueError(
             "n_steps > 1 needs optimize_memory_usage=False (SB3's n-step replay buffer has no memory-saving mode)"

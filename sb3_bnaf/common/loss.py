@@ -11,6 +11,7 @@ from torch import nn
 from torch.nn import functional as F
 
 from sb3_bnaf.common.hjb import HJBResidual
+from sb3_bnaf.common.model_actions import ModelTransitions
 from sb3_bnaf.common.q_network import QuadraticQNetwork
 from sb3_bnaf.common.quadratic import QuadraticParts
 
@@ -36,13 +37,16 @@ def bellman_loss(
     centre_penalty: float = 0.0,
     hjb: HJBResidual | None = None,
     hjb_weight: float = 0.0,
+    model_transitions: ModelTransitions | None = None,
 ) -> tuple[th.Tensor, QuadraticParts]:
     """The loss of Q(s, u) against y = r + gamma (1 - done) V_target(s'), and the parts of Q at s.
 
     With several value networks, each Q_k = V_k + A is fitted to the target made of the smallest
     target value (clipped double V). ``centre_penalty`` adds that weight times the mean squared
     distance of the centre outside U, in half-ranges; ``hjb`` with ``hjb_weight`` adds that weight
-    times the mean squared HJB residual of V (:class:`~sb3_bnaf.common.hjb.HJBResidual`).
+    times the mean squared HJB residual of V (:class:`~sb3_bnaf.common.hjb.HJBResidual`);
+    ``model_transitions`` adds the same loss at K actions per replayed state that the problem's
+    model steps (:class:`~sb3_bnaf.common.model_actions.ModelTransitions`), on value network 0.
 
     A function of the networks (not a method) so that one ``torch.compile`` of it serves every
     model with the same architecture: the networks are arguments, not guarded constants.
@@ -70,6 +74,11 @@ def bellman_loss(
     if hjb is not None and hjb_weight:
         # On value network 0 (the one GB-BNAF's centre and the greedy action read).
         value = value + hjb_weight * hjb(q_net.value, replay_data.observations).square().mean()
+    if model_transitions is not None:
+        obs_k, actions_k, rewards_k, next_obs_k, dones_k = model_transitions(replay_data.observations)
+        with th.no_grad():
+            targets_k = rewards_k + (1 - dones_k) * gamma * q_net_target.target_value(next_obs_k)
+        value = value + criterion(head.q_values(actions_k, q_net(obs_k)), targets_k)
     return value, parts
 
 

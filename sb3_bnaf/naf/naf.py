@@ -23,6 +23,7 @@ from stable_baselines3.common.vec_env import VecEnv
 from sb3_bnaf.common.arguments import check_arguments
 from sb3_bnaf.common.hjb import HJBResidual
 from sb3_bnaf.common.loss import BellmanLoss, bellman_loss, compiled_bellman_loss, compiled_loss_and_gradients
+from sb3_bnaf.common.model_actions import ModelTransitions
 from sb3_bnaf.common.networks import NUMPY_ACTIVATIONS
 from sb3_bnaf.common.noise import DecayingOrnsteinUhlenbeckNoise, learn_start
 from sb3_bnaf.common.numerics import flush_denormals
@@ -68,6 +69,9 @@ class NAF(OffPolicyAlgorithm):
     :param hjb_weight: beyond the paper, off by default (0): the weight of the squared residual of the
         Hamilton-Jacobi-Bellman equation of V at the replayed states, times Δt_k (:class:`~sb3_bnaf.common.hjb.HJBResidual`);
         needs the environment's problem (f, g, q, r, a diagonal r) and the time in the observation
+    :param model_actions: beyond the paper, off by default (0): K actions per replayed state drawn uniformly
+        from U, stepped by the problem's model, and fitted by the same Bellman loss
+        (:class:`~sb3_bnaf.common.model_actions.ModelTransitions`; model-based: it reads f, g, q, r and sigma)
     :param torch_compile: compile the update with ``torch.compile``: the loss and, by ``torch.func.grad``, its
         gradient in one graph (GB-BNAF: the loss, then ``backward()``). See docs/benchmark/THROUGHPUT.md for the
         measured gain on CPU; the first update of a process compiles for 8-30 s; needs a C++ compiler
@@ -106,6 +110,7 @@ class NAF(OffPolicyAlgorithm):
         max_grad_norm: float | None = None,
         centre_penalty: float = 0.0,
         hjb_weight: float = 0.0,
+        model_actions: int = 0,
         torch_compile: bool = False,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
@@ -118,6 +123,7 @@ class NAF(OffPolicyAlgorithm):
         check_arguments(
             batch_size=batch_size, tau=tau, gamma=gamma, loss=loss, max_grad_norm=max_grad_norm, centre_penalty=centre_penalty,
             hjb_weight=hjb_weight, n_steps=n_steps, optimize_memory_usage=optimize_memory_usage,
+            model_actions=model_actions,
         )  # fmt: skip
         if learning_starts is None:
             learning_starts = int(batch_size)
@@ -151,6 +157,9 @@ class NAF(OffPolicyAlgorithm):
         self.max_grad_norm = max_grad_norm
         self.centre_penalty = float(centre_penalty)
         self.hjb_weight = float(hjb_weight)
+        self.model_actions = int(model_actions)
+        #: The environment's (integrator, substeps), for model_actions' transitions (kept when saved).
+        self.model_integrator: tuple[str, int] | None = None
         self.torch_compile = bool(torch_compile)
         self._last_parts: QuadraticParts | None = None
         if _init_setup_model:
@@ -179,12 +188,13 @@ class NAF(OffPolicyAlgorithm):
         self.q_net_target = self.policy.q_net_target
         self._check_options()
         self._hjb = self._make_hjb_residual() if self.hjb_weight else None
+        self._model_transitions = self._make_model_transitions() if self.model_actions else None
         compile_loss = self.torch_compile
-        if compile_loss and self._hjb is not None:
+        if compile_loss and (self._hjb is not None or self._model_transitions is not None):
             # The residual takes grad V by autograd inside the loss, as GB-BNAF's centre does (below).
             warnings.warn(
-                f"{type(self).__name__}: torch_compile=True is not used with hjb_weight > 0 (the residual takes "
-                "grad V by autograd inside the loss); training with the eager loss",
+                f"{type(self).__name__}: torch_compile=True is not used with hjb_weight > 0 or model_actions > 0 "
+                "(options of the eager loss); training with the eager loss",
                 stacklevel=2,
             )
             compile_loss = False
@@ -240,6 +250,18 @@ class NAF(OffPolicyAlgorithm):
             )
         return HJBResidual(policy.problem, policy.dt_k).to(self.device)
 
+    def _make_model_transitions(self) -> ModelTransitions:
+        policy = self.policy
+        if policy.problem is None or policy.dt_k is None or not policy.time_in_observation:
+            raise ValueError(
+                "model_actions > 0 steps the problem's model: it needs the problem, its step dt_k and observations [t, x]; "
+                "use an environment that exposes `problem` and `dt_k` (the sb3_bnaf/... environments)"
+            )
+        if self.env is not None and self.env.has_attr("integrator"):
+            self.model_integrator = (self.env.get_attr("integrator", [0])[0], int(self.env.get_attr("substeps", [0])[0]))
+        integrator, substeps = self.model_integrator or ("rk4", 10)
+        return ModelTransitions(policy.problem, policy.dt_k, self.model_actions, integrator, substeps).to(self.device)
+
     def _fill_in_problem(self) -> None:
         """Give the policy the environment's problem and Δt_k (RB-BNAF and GB-BNAF read r and g from it)."""
         if self.env is None:
@@ -250,6 +272,7 @@ class NAF(OffPolicyAlgorithm):
             self.policy_class.precision_from == "control_cost"
             or self.policy_class.centre_from == "gradient"
             or self.hjb_weight > 0
+            or self.model_actions > 0
         )
         normalize = self._vec_normalize_env
         if reads_model and normalize is not None and normalize.norm_obs:
@@ -330,7 +353,15 @@ class NAF(OffPolicyAlgorithm):
                 parameter.grad = gradient
             return loss, parts
         loss, parts = self._loss_function(
-            self.q_net, self.q_net_target, replay_data, self.gamma, self.loss, self.centre_penalty, self._hjb, self.hjb_weight
+            self.q_net,
+            self.q_net_target,
+            replay_data,
+            self.gamma,
+            self.loss,
+            self.centre_penalty,
+            self._hjb,
+            self.hjb_weight,
+            self._model_transitions,
         )
         self.policy.optimizer.zero_grad(set_to_none=True)
         loss.backward()
@@ -399,6 +430,7 @@ class NAF(OffPolicyAlgorithm):
             "_loss_and_gradients",
             "_bellman_loss_module",
             "_hjb",
+            "_model_transitions",
         ]
         return [*super()._excluded_save_params(), *excluded]
 
