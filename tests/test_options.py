@@ -15,8 +15,9 @@ from torch.nn import functional as F
 from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF
 from sb3_bnaf.common.hjb import HJBResidual
 from sb3_bnaf.common.loss import bellman_loss
+from sb3_bnaf.common.model_actions import ModelTransitions
 from sb3_bnaf.problems import ControlAffineProblem
-from sb3_bnaf.problems.paper import VAN_DER_POL
+from sb3_bnaf.problems.paper import PAPER_PROBLEMS, VAN_DER_POL
 
 ENV_ID = "sb3_bnaf/VanDerPol-v0"
 
@@ -281,3 +282,57 @@ def test_scale_time_is_the_same_network_with_its_time_weights_divided_by_the_hor
         algo("MlpPolicy", ENV_ID, policy_kwargs=dict(scale_time=11.0))
     with pytest.raises(ValueError, match="time_in_observation"):
         algo("MlpPolicy", ENV_ID, policy_kwargs=dict(scale_time=True, time_in_observation=False))
+
+
+# ------------------------------------------------------------------------------ model actions
+@pytest.mark.parametrize("env_id", list(PAPER_PROBLEMS))
+def test_model_transitions_are_the_environments_steps(env_id):
+    """The same next state, reward and termination as the environment's step, also at the last step (sigma)."""
+    import gymnasium as gym
+
+    env = gym.make(env_id).unwrapped
+    transitions = ModelTransitions(env.problem, env.dt_k, 3, env.integrator, env.substeps)
+    rng = np.random.default_rng(0)
+    steps = np.array([0, 1, env.num_steps - 2, env.num_steps - 1])  # the last one ends the episode
+    states = rng.normal(scale=0.7, size=(len(steps), env.problem.n))
+    obs = th.as_tensor(np.column_stack([steps * env.dt_k, states]), dtype=th.float64)
+    obs_k, actions, rewards, next_obs, dones = transitions(obs)
+    assert obs_k.shape == (12, env.problem.n + 1) and th.equal(obs_k[::3], obs)  # each observation 3 times in a row
+    low, high = th.tensor(np.array(env.problem.low)), th.tensor(np.array(env.problem.high))
+    assert ((actions >= low) & (actions <= high)).all() and actions.unique().numel() > 6  # drawn, not constant
+    for i in range(12):
+        env.reset()
+        env._step_index, env._state = int(steps[i // 3]), tuple(states[i // 3])
+        expected_obs, expected_reward, terminated, _, _ = env.step(actions[i].numpy())
+        np.testing.assert_allclose(next_obs[i].numpy(), expected_obs, rtol=1e-6, atol=1e-6)
+        assert float(rewards[i]) == pytest.approx(expected_reward, rel=1e-9, abs=1e-9)
+        assert float(dones[i]) == float(terminated) == float(i >= 9)
+
+
+def test_model_actions_add_the_bellman_loss_at_the_models_transitions(tmp_path):
+    model, batch = filled_model(BNAF, model_actions=2)
+    assert model._model_transitions.num_actions == 2 and model.model_integrator == ("rk4", 10)
+    without, _ = bellman_loss(model.q_net, model.q_net_target, batch, 1.0, "mse")
+    th.manual_seed(3)
+    with_model, _ = bellman_loss(
+        model.q_net, model.q_net_target, batch, 1.0, "mse", model_transitions=model._model_transitions
+    )
+    # Independently: the same draws (same seed), the targets r + (1 - done) V_target(s'), the squared error of Q.
+    th.manual_seed(3)
+    obs_k, actions, rewards, next_obs, dones = model._model_transitions(batch.observations)
+    with th.no_grad():
+        q = model.q_net.head.q_values(actions, model.q_net(obs_k))
+        y = rewards + (1 - dones) * model.q_net_target.value(next_obs)
+    th.testing.assert_close(with_model - without, ((q - y) ** 2).mean(), rtol=1e-5, atol=1e-9)
+    # Saved and loaded: the option and the environment's integrator come back; off by default.
+    model.save(tmp_path / "m.zip")
+    loaded = BNAF.load(tmp_path / "m.zip")
+    assert loaded.model_actions == 2 and loaded._model_transitions.substeps == 10
+    assert BNAF("MlpPolicy", ENV_ID)._model_transitions is None
+    for bad in (-1, 1.5, True):
+        with pytest.raises(ValueError, match="model_actions must be an integer >= 0"):
+            BNAF("MlpPolicy", ENV_ID, model_actions=bad)
+    with pytest.raises(ValueError, match="model_actions > 0 steps the problem's model"):
+        BNAF("MlpPolicy", "Pendulum-v1", model_actions=1)
+    with pytest.warns(UserWarning, match="model_actions > 0"):
+        BNAF("MlpPolicy", ENV_ID, model_actions=1, torch_compile=True)
