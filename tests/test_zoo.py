@@ -252,6 +252,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         average_tau=0.05,
         lr_schedule="linear",
         scale_time=True,
+        model_actions=4,
     )
     try:
         set_search_options(True, has_problem=True)
@@ -276,6 +277,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         model = CLASSES["bnaf"]("MlpPolicy", "sb3_bnaf/VanDerPol-v0", **kwargs)  # the sampled kwargs build a model
         assert model.n_steps == 5 and model.q_net.n_value_networks == 2 and model.hjb_weight == 0.1
         assert model.policy.scale_time and model.q_net.observation_scale[0] == pytest.approx(1 / 11)
+        assert model.model_actions == 4 and model._model_transitions.num_actions == 4
         assert model.lr_schedule(0.5) == learning_rate / 2
         # NAF's centre is in U: no penalty; GB-BNAF's only with create_graph.
         assert "centre_penalty" not in sample_naf_params(_fixed(**options), 1, 1, {})
@@ -283,7 +285,8 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert "centre_penalty" in sample_gb_bnaf_params(_fixed(squash="tanh", create_graph=True, **options), 1, 1, {})
         set_search_options(True, has_problem=False)  # e.g. Pendulum-v1: no HJB term
         kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
-        assert "hjb_weight" not in kwargs and "scale_time" not in kwargs["policy_kwargs"] and kwargs["n_steps"] == 5
+        assert "hjb_weight" not in kwargs and "model_actions" not in kwargs and kwargs["n_steps"] == 5
+        assert "scale_time" not in kwargs["policy_kwargs"]
     finally:
         set_search_options(False)
     kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
