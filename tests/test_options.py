@@ -332,7 +332,7 @@ def test_model_actions_add_the_bellman_loss_at_the_models_transitions(tmp_path):
     for bad in (-1, 1.5, True):
         with pytest.raises(ValueError, match="model_actions must be an integer >= 0"):
             BNAF("MlpPolicy", ENV_ID, model_actions=bad)
-    with pytest.raises(ValueError, match="model_actions > 0 steps the problem's model"):
+    with pytest.raises(ValueError, match=r"model_actions > 0 \(it steps the problem's model\) needs the problem"):
         BNAF("MlpPolicy", "Pendulum-v1", model_actions=1)
     with pytest.warns(UserWarning, match="model_actions > 0"):
         BNAF("MlpPolicy", ENV_ID, model_actions=1, torch_compile=True)

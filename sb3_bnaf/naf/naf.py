@@ -241,26 +241,27 @@ class NAF(OffPolicyAlgorithm):
                 "is otherwise a constant of the loss, and the penalty would have no gradient"
             )
 
-    def _make_hjb_residual(self) -> HJBResidual:
+    def _require_problem(self, option: str) -> None:
+        """An option that reads the problem's model needs the problem, Δt_k and observations [t, x]."""
         policy = self.policy
         if policy.problem is None or policy.dt_k is None or not policy.time_in_observation:
             raise ValueError(
-                "hjb_weight > 0 needs the problem (f, g, q, r), its step dt_k and observations [t, x]: use an environment "
+                f"{option} needs the problem (f, g, q, r), its step dt_k and observations [t, x]: use an environment "
                 "that exposes `problem` and `dt_k` (the sb3_bnaf/... environments) or pass policy_kwargs problem= and dt_k="
             )
-        return HJBResidual(policy.problem, policy.dt_k).to(self.device)
+
+    def _make_hjb_residual(self) -> HJBResidual:
+        self._require_problem("hjb_weight > 0")
+        return HJBResidual(self.policy.problem, self.policy.dt_k).to(self.device)
 
     def _make_model_transitions(self) -> ModelTransitions:
-        policy = self.policy
-        if policy.problem is None or policy.dt_k is None or not policy.time_in_observation:
-            raise ValueError(
-                "model_actions > 0 steps the problem's model: it needs the problem, its step dt_k and observations [t, x]; "
-                "use an environment that exposes `problem` and `dt_k` (the sb3_bnaf/... environments)"
-            )
+        self._require_problem("model_actions > 0 (it steps the problem's model)")
         if self.env is not None and self.env.has_attr("integrator"):
             self.model_integrator = (self.env.get_attr("integrator", [0])[0], int(self.env.get_attr("substeps", [0])[0]))
         integrator, substeps = self.model_integrator or ("rk4", 10)
-        return ModelTransitions(policy.problem, policy.dt_k, self.model_actions, integrator, substeps).to(self.device)
+        return ModelTransitions(self.policy.problem, self.policy.dt_k, self.model_actions, integrator, substeps).to(
+            self.device
+        )
 
     def _fill_in_problem(self) -> None:
         """Give the policy the environment's problem and Δt_k (RB-BNAF and GB-BNAF read r and g from it)."""

@@ -42,3 +42,9 @@ clip:
 noise_floor0.3:
   csv: screen_noise_floor0.3.csv
   settings: "noise_final_factor: 0.3 (the noise's factor falls to 0.3, not 0.01)"
+model_actions1:
+  csv: screen_model_actions1.csv
+  settings: "model_actions: 1 (seed 1 stopped at episode 380)"
+model_actions1_penalty:
+  csv: screen_model_actions1_penalty.csv
+  settings: "model_actions: 1 and centre_penalty: 0.01 (seed 1 only)"
