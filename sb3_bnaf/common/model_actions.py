@@ -3,9 +3,7 @@ r"""Bellman targets of actions the agent did not play, made with the problem's o
 The Bellman loss fits Q(s, u) only at the actions in the replay buffer. Late in training the
 exploration noise of the authors' settings is 0.003 of its start, so at the states of the greedy
 trajectory the buffer's actions differ by a few thousandths: the targets there say nothing about
-the shape of Q in u, and the centre μ̃ is not corrected. Measured on a BNAF Van der Pol run
-(docs/benchmark/OPTIONS.md): at the first step the targets r + V_target(s') peak at u = +0.35, the
-optimal control is +0.24, and the greedy action is −0.008.
+the shape of Q in u, and the centre μ̃ is not corrected (docs/benchmark/OPTIONS.md).
 
 With ``model_actions = K``, each replayed state s = [t, x] also gets K actions u_k drawn uniformly
 from U, their transitions by the problem's model (the environment's own integrator, step Δt_k,
@@ -46,7 +44,7 @@ class ModelTransitions(nn.Module):
     def __init__(self, problem: Any, dt_k: float, num_actions: int, integrator: str = "rk4", substeps: int = 10) -> None:
         super().__init__()
         if isinstance(num_actions, bool) or not (isinstance(num_actions, (int, np.integer)) and num_actions >= 1):
-            raise ValueError(f"model_actions must be an integer >= 0 (0: off), got {num_actions!r}")
+            raise ValueError(f"num_actions (model_actions) must be an integer >= 1, got {num_actions!r}")
         if isinstance(dt_k, bool) or not (isinstance(dt_k, numbers.Real) and np.isfinite(dt_k) and dt_k > 0):
             raise ValueError(f"dt_k (the environment step) must be a finite number > 0, got {dt_k!r}")
         self.problem = problem
