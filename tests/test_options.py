@@ -14,7 +14,7 @@ from torch.nn import functional as F
 
 from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF
 from sb3_bnaf.common.hjb import HJBResidual
-from sb3_bnaf.common.loss import bellman_loss
+from sb3_bnaf.common.loss import bellman_loss, compiled_loss_and_gradients
 from sb3_bnaf.common.model_actions import ModelTransitions
 from sb3_bnaf.problems import ControlAffineProblem
 from sb3_bnaf.problems.paper import PAPER_PROBLEMS, VAN_DER_POL
@@ -334,5 +334,22 @@ def test_model_actions_add_the_bellman_loss_at_the_models_transitions(tmp_path):
             BNAF("MlpPolicy", ENV_ID, model_actions=bad)
     with pytest.raises(ValueError, match=r"model_actions > 0 \(it steps the problem's model\) needs the problem"):
         BNAF("MlpPolicy", "Pendulum-v1", model_actions=1)
-    with pytest.warns(UserWarning, match="model_actions > 0"):
-        BNAF("MlpPolicy", ENV_ID, model_actions=1, torch_compile=True)
+
+
+def test_model_actions_train_under_torch_compile_with_the_eager_gradients():
+    # U collapsed to one point makes the drawn actions deterministic, so the compiled torch.func.grad
+    # path (its own random numbers) and the eager loss see the same model transitions.
+    assert BNAF("MlpPolicy", ENV_ID, model_actions=1, torch_compile=True)._loss_and_gradients is not None
+    model, batch = filled_model(BNAF, model_actions=2)
+    model._model_transitions.low.fill_(0.3)
+    model._model_transitions.high.fill_(0.3)
+    results = []
+    for loss_and_gradients in (None, compiled_loss_and_gradients()):
+        model._loss_and_gradients = loss_and_gradients
+        loss, _ = model._loss_with_gradients(batch)
+        results.append((loss.item(), [p.grad.clone() for p in model.q_net.parameters()]))
+    without, _ = bellman_loss(model.q_net, model.q_net_target, batch, 1.0, "mse")
+    assert results[0][0] != pytest.approx(without.item(), rel=1e-3)  # the model's transitions count
+    assert results[1][0] == pytest.approx(results[0][0], rel=1e-4)
+    for compiled_gradient, eager_gradient in zip(results[1][1], results[0][1]):
+        th.testing.assert_close(compiled_gradient, eager_gradient, rtol=1e-3, atol=1e-6)

@@ -91,10 +91,13 @@ def compiled_bellman_loss() -> Callable[..., tuple[th.Tensor, QuadraticParts]]:
 class BellmanLoss(nn.Module):
     """:func:`bellman_loss` as a module of the two networks, for ``torch.func.functional_call``."""
 
-    def __init__(self, q_net: QuadraticQNetwork, q_net_target: QuadraticQNetwork) -> None:
+    def __init__(
+        self, q_net: QuadraticQNetwork, q_net_target: QuadraticQNetwork, model_transitions: ModelTransitions | None = None
+    ) -> None:
         super().__init__()
         self.q_net = q_net
         self.q_net_target = q_net_target
+        self.model_transitions = model_transitions
         #: The names of the online network's parameters in this module, in ``q_net.parameters()`` order.
         self.online_parameter_names = tuple(f"q_net.{name}" for name, _ in q_net.named_parameters())
 
@@ -102,7 +105,15 @@ class BellmanLoss(nn.Module):
         self, replay_data: ReplayBufferSamples, gamma: float, loss: str, centre_penalty: float = 0.0
     ) -> tuple[th.Tensor, QuadraticParts]:
         """:func:`bellman_loss` of the two networks on a batch."""
-        return bellman_loss(self.q_net, self.q_net_target, replay_data, gamma, loss, centre_penalty)
+        return bellman_loss(
+            self.q_net,
+            self.q_net_target,
+            replay_data,
+            gamma,
+            loss,
+            centre_penalty,
+            model_transitions=self.model_transitions,
+        )
 
 
 def loss_and_gradients(

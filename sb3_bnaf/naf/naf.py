@@ -190,11 +190,11 @@ class NAF(OffPolicyAlgorithm):
         self._hjb = self._make_hjb_residual() if self.hjb_weight else None
         self._model_transitions = self._make_model_transitions() if self.model_actions else None
         compile_loss = self.torch_compile
-        if compile_loss and (self._hjb is not None or self._model_transitions is not None):
+        if compile_loss and self._hjb is not None:
             # The residual takes grad V by autograd inside the loss, as GB-BNAF's centre does (below).
             warnings.warn(
-                f"{type(self).__name__}: torch_compile=True is not used with hjb_weight > 0 or model_actions > 0 "
-                "(options of the eager loss); training with the eager loss",
+                f"{type(self).__name__}: torch_compile=True is not used with hjb_weight > 0 "
+                "(an option of the eager loss); training with the eager loss",
                 stacklevel=2,
             )
             compile_loss = False
@@ -214,7 +214,7 @@ class NAF(OffPolicyAlgorithm):
         self._loss_function = compiled_bellman_loss() if compile_loss else bellman_loss
         # Compiled, torch.func.grad makes forward and backward one graph.
         self._loss_and_gradients = compiled_loss_and_gradients() if compile_loss else None
-        self._bellman_loss_module = BellmanLoss(self.q_net, self.q_net_target)
+        self._bellman_loss_module = BellmanLoss(self.q_net, self.q_net_target, self._model_transitions)
         self._params = list(self.q_net.parameters())
         self._target_params = list(self.q_net_target.parameters())
         average = self.policy.q_net_average
