@@ -498,3 +498,18 @@ def test_dt_sweep_of_two_steps(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) 
     text = out.read_text()
     assert "| sb3_bnaf/Pendulum-v0 | 0.1 | -0.0300 | test | rb_bnaf | 2 | 1 | -1.0000 |" in text
     assert "VanDerPol" not in text
+
+
+def test_a_run_resumes_compiled_when_asked_though_its_checkpoint_was_not(tmp_path):
+    """torch_compile is a speed setting: --torch-compile applies to a run resumed from an eager checkpoint."""
+    from sb3_bnaf import BNAF
+
+    eager = RunSpec("bnaf", "sb3_bnaf/Pendulum-v0", 0, episodes=4, eval_every=2)
+    with pytest.raises(KeyboardInterrupt):
+        run(eager, tmp_path / "paper.csv", tmp_path / "runs", progress=InterruptAt(3))  # checkpoint of episode 2
+    assert BNAF.load(tmp_path / "runs" / eager.name / "model.zip").torch_compile is False
+    compiled = RunSpec("bnaf", "sb3_bnaf/Pendulum-v0", 0, episodes=4, eval_every=2, overrides=(("torch_compile", True),))
+    assert compiled.name == eager.name  # the same run
+    run(compiled, tmp_path / "paper.csv", tmp_path / "runs")
+    assert [r["episode"] for r in read_rows(tmp_path / "paper.csv")] == [0, 2, 4]
+    assert BNAF.load(tmp_path / "runs" / eager.name / "model.zip").torch_compile is True

@@ -188,7 +188,11 @@ def train_run(spec: RunSpec, run_dir: Path, report_row: Callable[[dict[str, Any]
         import stable_baselines3 as sb3
 
         algo_class = ALGO_CLASSES.get(spec.algo) or getattr(sb3, spec.algo.upper())
-        model = algo_class.load(run_dir / "model.zip", env=model.get_env(), device="cpu")
+        # torch_compile is a speed setting, not part of the run: a checkpoint saved without it resumes
+        # compiled when the run asks for it now (--torch-compile).
+        compile_flag = dict(spec.overrides).get("torch_compile")
+        custom_objects = None if compile_flag is None else {"torch_compile": compile_flag}
+        model = algo_class.load(run_dir / "model.zip", env=model.get_env(), device="cpu", custom_objects=custom_objects)
         model.load_replay_buffer(run_dir / "replay_buffer.pkl")
         if (run_dir / "random_state.pkl").exists():  # load() reseeded everything from the seed
             set_random_state(model, pickle.loads((run_dir / "random_state.pkl").read_bytes()))
