@@ -353,3 +353,48 @@ def test_model_actions_train_under_torch_compile_with_the_eager_gradients():
     assert results[1][0] == pytest.approx(results[0][0], rel=1e-4)
     for compiled_gradient, eager_gradient in zip(results[1][1], results[0][1]):
         th.testing.assert_close(compiled_gradient, eager_gradient, rtol=1e-3, atol=1e-6)
+
+
+@pytest.mark.parametrize("env_id", ["sb3_bnaf/VanDerPol-v0", "sb3_bnaf/DubinsCar-v0"])
+def test_model_states_are_drawn_on_the_time_grid_in_the_batchs_box_and_stepped_by_the_model(env_id):
+    import gymnasium as gym
+
+    env = gym.make(env_id).unwrapped
+    transitions = ModelTransitions(env.problem, env.dt_k, 2, env.integrator, env.substeps, num_states=400)
+    rng = np.random.default_rng(1)
+    steps = rng.integers(0, env.num_steps, size=16)
+    batch = th.as_tensor(np.column_stack([steps * env.dt_k, rng.normal(size=(16, env.problem.n))]), dtype=th.float64)
+    th.manual_seed(0)
+    obs_k, actions, rewards, next_obs, dones = transitions(batch)
+    assert obs_k.shape[0] == (16 + 400) * 2 and th.equal(obs_k[: 16 * 2 : 2], batch)  # the replayed ones first
+    drawn = obs_k[16 * 2 :: 2]
+    indices = drawn[:, 0] / env.dt_k
+    th.testing.assert_close(indices, indices.round(), rtol=0, atol=1e-9)  # on the episode's time grid
+    assert indices.min() == 0 and indices.max() == env.num_steps - 1  # all of it (400 draws of num_steps values)
+    low, high = batch[:, 1:].amin(0), batch[:, 1:].amax(0)
+    assert ((drawn[:, 1:] >= low) & (drawn[:, 1:] <= high)).all()
+    assert (drawn[:, 1:].amin(0) < low + 0.1 * (high - low)).all() and (drawn[:, 1:].amax(0) > high - 0.1 * (high - low)).all()
+    # A drawn observation's transitions are the environment's steps, the terminal one with sigma.
+    for i in (16 * 2, 16 * 2 + 1, int(th.argmax(obs_k[:, 0]))):
+        env.reset()
+        env._step_index, env._state = round(float(obs_k[i, 0]) / env.dt_k), tuple(obs_k[i, 1:].numpy())
+        expected_obs, expected_reward, terminated, _, _ = env.step(actions[i].numpy())
+        np.testing.assert_allclose(next_obs[i].numpy(), expected_obs, rtol=1e-6, atol=1e-6)
+        assert float(rewards[i]) == pytest.approx(expected_reward, rel=1e-9, abs=1e-9)
+        assert float(dones[i]) == float(terminated)
+    assert dones[int(th.argmax(obs_k[:, 0]))] == 1
+
+
+def test_model_states_option_errors_and_save(tmp_path):
+    model = BNAF("MlpPolicy", ENV_ID, model_actions=1, model_states=32)
+    assert model._model_transitions.num_states == 32
+    model.save(tmp_path / "m.zip")
+    assert BNAF.load(tmp_path / "m.zip")._model_transitions.num_states == 32
+    assert BNAF("MlpPolicy", ENV_ID, model_actions=1)._model_transitions.num_states == 0  # off by default
+    for bad in (-1, 2.5, True):
+        with pytest.raises(ValueError, match="model_states must be an integer >= 0"):
+            BNAF("MlpPolicy", ENV_ID, model_actions=1, model_states=bad)
+    with pytest.raises(ValueError, match=r"model_states > 0 \(got 8\) needs model_actions >= 1"):
+        BNAF("MlpPolicy", ENV_ID, model_states=8)
+    with pytest.raises(ValueError, match="num_states"):
+        ModelTransitions(model.policy.problem, 0.1, 1, num_states=-2)

@@ -253,6 +253,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         lr_schedule="linear",
         scale_time=True,
         model_actions=4,
+        model_states=64,
     )
     try:
         set_search_options(True, has_problem=True)
@@ -278,6 +279,9 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert model.n_steps == 5 and model.q_net.n_value_networks == 2 and model.hjb_weight == 0.1
         assert model.policy.scale_time and model.q_net.observation_scale[0] == pytest.approx(1 / 11)
         assert model.model_actions == 4 and model._model_transitions.num_actions == 4
+        assert model.model_states == 64 and model._model_transitions.num_states == 64
+        no_model = sample_bnaf_params(_fixed(squash="clip", **{**options, "model_actions": 0}), 1, 1, {})
+        assert "model_states" not in no_model  # drawn states need the drawn actions
         assert model.lr_schedule(0.5) == learning_rate / 2
         # NAF's centre is in U: no penalty; GB-BNAF's only with create_graph.
         assert "centre_penalty" not in sample_naf_params(_fixed(**options), 1, 1, {})
@@ -285,7 +289,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert "centre_penalty" in sample_gb_bnaf_params(_fixed(squash="tanh", create_graph=True, **options), 1, 1, {})
         set_search_options(True, has_problem=False)  # e.g. Pendulum-v1: no HJB term
         kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
-        assert "hjb_weight" not in kwargs and "model_actions" not in kwargs and kwargs["n_steps"] == 5
+        assert not {"hjb_weight", "model_actions", "model_states"} & set(kwargs) and kwargs["n_steps"] == 5
         assert "scale_time" not in kwargs["policy_kwargs"]
     finally:
         set_search_options(False)

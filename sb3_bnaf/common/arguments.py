@@ -23,6 +23,7 @@ def check_arguments(
     n_steps: int,
     optimize_memory_usage: bool,
     model_actions: int = 0,
+    model_states: int = 0,
 ) -> None:
     """Raise a ``ValueError`` naming the first argument of :class:`~sb3_bnaf.NAF` out of its range.
 
@@ -45,6 +46,13 @@ def check_arguments(
         raise ValueError(f"n_steps must be an integer >= 1 (1: the paper's one-step target), got {n_steps!r}")
     if isinstance(model_actions, bool) or not (isinstance(model_actions, (int, np.integer)) and model_actions >= 0):
         raise ValueError(f"model_actions must be an integer >= 0 (0: off), got {model_actions!r}")
+    if isinstance(model_states, bool) or not (isinstance(model_states, (int, np.integer)) and model_states >= 0):
+        raise ValueError(f"model_states must be an integer >= 0 (0: off), got {model_states!r}")
+    if model_states and not model_actions:
+        raise ValueError(
+            f"model_states > 0 (got {model_states!r}) needs model_actions >= 1: the drawn states get the model's "
+            "transitions of model_actions actions each"
+        )
     if n_steps > 1 and optimize_memory_usage:
         raise ValueError(
             "n_steps > 1 needs optimize_memory_usage=False (SB3's n-step replay buffer has no memory-saving mode)"

@@ -11,6 +11,12 @@ running reward −(q + uᵀru)Δt_k and the terminal reward σ at the last step)
 loss on them: (Q(s, u_k) − r_k − (1 − done_k) γ V_target(s'_k))². This uses the whole model (f, g,
 q, r, σ), more than RB-BNAF (r) and GB-BNAF (r, g) read: it is a model-based option, to be compared
 with model-free peers as such.
+
+With ``model_states = M`` as well, each batch also gets M observations that were never visited:
+the step index drawn uniformly from the episode's steps, the state uniformly from the bounding box
+of the batch's states, each with its K model transitions (exploring starts for the model). The
+Bellman loss then fits V off the trajectories the policy plays too: a greedy policy pinned at a
+bound visits one trajectory, and its critic otherwise learns nothing about the others.
 """
 
 from __future__ import annotations
@@ -39,12 +45,25 @@ class ModelTransitions(nn.Module):
         K, the actions drawn per observation (>= 1).
     integrator, substeps:
         The environment's integrator, so that a model transition is the environment's step.
+    num_states:
+        M, the observations per batch drawn off the replayed ones (>= 0; 0: none): the time on the
+        episode's grid, the state in the bounding box of the batch's states.
     """
 
-    def __init__(self, problem: Any, dt_k: float, num_actions: int, integrator: str = "rk4", substeps: int = 10) -> None:
+    def __init__(
+        self,
+        problem: Any,
+        dt_k: float,
+        num_actions: int,
+        integrator: str = "rk4",
+        substeps: int = 10,
+        num_states: int = 0,
+    ) -> None:
         super().__init__()
         if isinstance(num_actions, bool) or not (isinstance(num_actions, (int, np.integer)) and num_actions >= 1):
             raise ValueError(f"num_actions (model_actions) must be an integer >= 1, got {num_actions!r}")
+        if isinstance(num_states, bool) or not (isinstance(num_states, (int, np.integer)) and num_states >= 0):
+            raise ValueError(f"num_states (model_states) must be an integer >= 0 (0: none), got {num_states!r}")
         if isinstance(dt_k, bool) or not (isinstance(dt_k, numbers.Real) and np.isfinite(dt_k) and dt_k > 0):
             raise ValueError(f"dt_k (the environment step) must be a finite number > 0, got {dt_k!r}")
         self.problem = problem
@@ -52,17 +71,22 @@ class ModelTransitions(nn.Module):
         self.num_actions = int(num_actions)
         self.integrator = integrator
         self.substeps = int(substeps)
+        self.num_states = int(num_states)
         #: The episode's number of steps: the transition from step num_steps - 1 is the terminal one.
         self.num_steps = max(1, round(problem.horizon / self.dt_k))
         self.register_buffer("low", th.tensor(np.asarray(problem.low), dtype=th.float32))
         self.register_buffer("high", th.tensor(np.asarray(problem.high), dtype=th.float32))
 
     def forward(self, obs: th.Tensor) -> tuple[th.Tensor, th.Tensor, th.Tensor, th.Tensor, th.Tensor]:
-        """Observations, actions (the environment's units), rewards, next observations and dones, B·K of each.
+        """Observations, actions (the environment's units), rewards, next observations and dones, (B + M)·K of each.
 
-        Each observation is repeated K times in a row (``repeat_interleave``), with its own actions.
+        Each observation is repeated K times in a row (``repeat_interleave``), with its own actions;
+        the M drawn observations (``num_states``) follow the B replayed ones.
         """
-        obs_k = obs.detach().repeat_interleave(self.num_actions, dim=0)
+        obs = obs.detach()
+        if self.num_states:
+            obs = th.cat([obs, self.drawn_observations(obs)])
+        obs_k = obs.repeat_interleave(self.num_actions, dim=0)
         t, x = obs_k[:, 0], obs_k[:, 1:]
         low, high = self.low.to(obs.dtype), self.high.to(obs.dtype)
         actions = low + (high - low) * th.rand(obs_k.shape[0], low.shape[0], dtype=obs.dtype, device=obs.device)
@@ -74,3 +98,11 @@ class ModelTransitions(nn.Module):
         rewards = rewards + dones * problem.sigma(next_x)
         next_obs = th.cat([(t + self.dt_k).unsqueeze(-1), next_x], dim=-1)
         return obs_k, actions, rewards, next_obs, dones
+
+    def drawn_observations(self, obs: th.Tensor) -> th.Tensor:
+        """``num_states`` observations [t, x]: t = iΔt_k, i uniform in the episode's steps; x uniform in the batch's box."""
+        x = obs[:, 1:]
+        low, high = x.amin(dim=0), x.amax(dim=0)
+        steps = th.randint(0, self.num_steps, (self.num_states, 1), device=obs.device).to(obs.dtype)
+        states = low + (high - low) * th.rand(self.num_states, x.shape[1], dtype=obs.dtype, device=obs.device)
+        return th.cat([steps * self.dt_k, states], dim=-1)

@@ -72,6 +72,9 @@ class NAF(OffPolicyAlgorithm):
     :param model_actions: beyond the paper, off by default (0): K actions per replayed state drawn uniformly
         from U, stepped by the problem's model, and fitted by the same Bellman loss
         (:class:`~sb3_bnaf.common.model_actions.ModelTransitions`; model-based: it reads f, g, q, r and sigma)
+    :param model_states: beyond the paper, off by default (0; needs ``model_actions``): M observations per batch
+        drawn off the visited ones (the time on the episode's grid, the state in the batch's bounding box), each
+        with its ``model_actions`` model transitions: exploring starts for the model
     :param torch_compile: compile the update with ``torch.compile``: the loss and, by ``torch.func.grad``, its
         gradient in one graph (GB-BNAF: the loss, then ``backward()``). See docs/benchmark/THROUGHPUT.md for the
         measured gain on CPU; the first update of a process compiles for 8-30 s; needs a C++ compiler
@@ -111,6 +114,7 @@ class NAF(OffPolicyAlgorithm):
         centre_penalty: float = 0.0,
         hjb_weight: float = 0.0,
         model_actions: int = 0,
+        model_states: int = 0,
         torch_compile: bool = False,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
@@ -123,7 +127,7 @@ class NAF(OffPolicyAlgorithm):
         check_arguments(
             batch_size=batch_size, tau=tau, gamma=gamma, loss=loss, max_grad_norm=max_grad_norm, centre_penalty=centre_penalty,
             hjb_weight=hjb_weight, n_steps=n_steps, optimize_memory_usage=optimize_memory_usage,
-            model_actions=model_actions,
+            model_actions=model_actions, model_states=model_states,
         )  # fmt: skip
         if learning_starts is None:
             learning_starts = int(batch_size)
@@ -158,6 +162,7 @@ class NAF(OffPolicyAlgorithm):
         self.centre_penalty = float(centre_penalty)
         self.hjb_weight = float(hjb_weight)
         self.model_actions = int(model_actions)
+        self.model_states = int(model_states)
         #: The environment's (integrator, substeps), for model_actions' transitions (kept when saved).
         self.model_integrator: tuple[str, int] | None = None
         self.torch_compile = bool(torch_compile)
@@ -259,9 +264,9 @@ class NAF(OffPolicyAlgorithm):
         if self.env is not None and self.env.has_attr("integrator"):
             self.model_integrator = (self.env.get_attr("integrator", [0])[0], int(self.env.get_attr("substeps", [0])[0]))
         integrator, substeps = self.model_integrator or ("rk4", 10)
-        return ModelTransitions(self.policy.problem, self.policy.dt_k, self.model_actions, integrator, substeps).to(
-            self.device
-        )
+        return ModelTransitions(
+            self.policy.problem, self.policy.dt_k, self.model_actions, integrator, substeps, self.model_states
+        ).to(self.device)
 
     def _fill_in_problem(self) -> None:
         """Give the policy the environment's problem and Δt_k (RB-BNAF and GB-BNAF read r and g from it)."""

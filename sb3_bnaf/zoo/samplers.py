@@ -40,9 +40,11 @@ def set_search_options(enabled: bool, has_problem: bool = True) -> None:
     """Whether the samplers also search the options beyond the paper (off: the paper's settings only).
 
     :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty``, ``average_tau``, ``hjb_weight``,
-        ``scale_time``, ``model_actions`` and ``lr_schedule`` (the learning rate constant or decaying linearly to 0).
-    :param has_problem: whether the environment exposes its problem (``hjb_weight``, ``scale_time`` and
-        ``model_actions`` are searched only then: they need f, g, q, r, the horizon T, the whole model).
+        ``scale_time``, ``model_actions``, ``model_states`` and ``lr_schedule`` (the learning rate constant or decaying
+        linearly to 0).
+    :param has_problem: whether the environment exposes its problem (``hjb_weight``, ``scale_time``,
+        ``model_actions`` and ``model_states`` are searched only then: they need f, g, q, r, the horizon T, the whole
+        model).
     """
     global _search_options, _search_with_problem
     _search_options, _search_with_problem = bool(enabled), bool(enabled and has_problem)
@@ -61,6 +63,8 @@ def _suggest_options(trial: optuna.Trial, params: dict[str, Any], free_centre: b
         params["hjb_weight"] = trial.suggest_categorical("hjb_weight", [0.0, 0.1, 1.0])
         params["scale_time"] = trial.suggest_categorical("scale_time", [False, True])
         params["model_actions"] = trial.suggest_categorical("model_actions", [0, 1, 4])
+        if params["model_actions"]:  # the drawn states get model_actions' transitions
+            params["model_states"] = trial.suggest_categorical("model_states", [0, 64, 128])
     # 0: no averaged network (the policy acts with the online one).
     params["average_tau"] = trial.suggest_categorical("average_tau", [0.0, 0.01, 0.05])
     # "linear": the Zoo's lin_<rate>, down to 0 at the run's end (a final policy that has stopped moving).
