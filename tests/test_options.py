@@ -184,6 +184,7 @@ def test_options_train_under_torch_compile_with_the_eager_numbers():
             learning_starts=64,
             batch_size=64,
             centre_penalty=1e-2,
+            target_value_max=-0.05,
             torch_compile=compiled,
             policy_kwargs=dict(n_value_networks=2),
         )
@@ -398,3 +399,25 @@ def test_model_states_option_errors_and_save(tmp_path):
         BNAF("MlpPolicy", ENV_ID, model_states=8)
     with pytest.raises(ValueError, match="num_states"):
         ModelTransitions(model.policy.problem, 0.1, 1, num_states=-2)
+
+
+# ------------------------------------------------------------------------------ a bound on the target value
+def test_target_value_max_clips_the_targets_value_of_the_next_state():
+    model, batch = filled_model(BNAF, target_value_max=0.0)
+    with th.no_grad():
+        next_values = model.q_net_target.value(batch.next_observations)
+        bound = float(next_values.median())  # half of the batch's next values are above it
+        clipped, _ = bellman_loss(model.q_net, model.q_net_target, batch, 1.0, "mse", target_value_max=bound)
+        plain, _ = bellman_loss(model.q_net, model.q_net_target, batch, 1.0, "mse")
+        q = model.q_net.head.q_values(model.q_net.head.unscale_actions(batch.actions), model.q_net(batch.observations))
+        rewards, dones = batch.rewards.squeeze(-1), batch.dones.squeeze(-1)
+        expected = ((q - rewards - (1 - dones) * th.minimum(next_values, th.tensor(bound))) ** 2).mean()
+        unclipped = ((q - rewards - (1 - dones) * next_values) ** 2).mean()
+    assert (next_values > bound).any() and (dones < 1).any()
+    th.testing.assert_close(clipped, expected, rtol=1e-5, atol=1e-9)
+    th.testing.assert_close(plain, unclipped, rtol=1e-5, atol=1e-9)
+    assert clipped.item() != pytest.approx(plain.item(), rel=1e-3)
+    assert model.target_value_max == 0.0 and BNAF("MlpPolicy", ENV_ID).target_value_max is None  # off by default
+    for bad in (float("nan"), float("inf"), "0", True):
+        with pytest.raises(ValueError, match="target_value_max must be a finite number or None"):
+            BNAF("MlpPolicy", ENV_ID, target_value_max=bad)

@@ -60,6 +60,13 @@ TINY = ["--num-threads", "1", "--verbose", "0", "-params", "policy_kwargs:dict(n
 GAP_LINE = re.compile(r"return (-?[\d.e+-]+) \+/- \S+, J\* = (-?[\d.e+-]+), gap = (-?[\d.e+-]+)")
 
 
+@pytest.fixture(autouse=True)
+def _zoo_knows_the_algorithms() -> None:
+    # The entry points call register() before they build an ExperimentManager; the tests that build
+    # one directly must not depend on an earlier test (or its order under xdist) having done so.
+    register()
+
+
 def _env_name(env_id: str) -> str:
     return str(EnvironmentName(env_id))
 
@@ -254,6 +261,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         scale_time=True,
         model_actions=4,
         model_states=64,
+        target_value_max=0.0,
     )
     try:
         set_search_options(True, has_problem=True)
@@ -280,6 +288,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert model.policy.scale_time and model.q_net.observation_scale[0] == pytest.approx(1 / 11)
         assert model.model_actions == 4 and model._model_transitions.num_actions == 4
         assert model.model_states == 64 and model._model_transitions.num_states == 64
+        assert model.target_value_max == 0.0
         no_model = sample_bnaf_params(_fixed(squash="clip", **{**options, "model_actions": 0}), 1, 1, {})
         assert "model_states" not in no_model  # drawn states need the drawn actions
         assert model.lr_schedule(0.5) == learning_rate / 2
@@ -289,7 +298,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert "centre_penalty" in sample_gb_bnaf_params(_fixed(squash="tanh", create_graph=True, **options), 1, 1, {})
         set_search_options(True, has_problem=False)  # e.g. Pendulum-v1: no HJB term
         kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
-        assert not {"hjb_weight", "model_actions", "model_states"} & set(kwargs) and kwargs["n_steps"] == 5
+        assert not {"hjb_weight", "model_actions", "model_states", "target_value_max"} & set(kwargs) and kwargs["n_steps"] == 5
         assert "scale_time" not in kwargs["policy_kwargs"]
     finally:
         set_search_options(False)

@@ -24,6 +24,7 @@ def check_arguments(
     optimize_memory_usage: bool,
     model_actions: int = 0,
     model_states: int = 0,
+    target_value_max: float | None = None,
 ) -> None:
     """Raise a ``ValueError`` naming the first argument of :class:`~sb3_bnaf.NAF` out of its range.
 
@@ -48,6 +49,11 @@ def check_arguments(
         raise ValueError(f"model_actions must be an integer >= 0 (0: off), got {model_actions!r}")
     if isinstance(model_states, bool) or not (isinstance(model_states, (int, np.integer)) and model_states >= 0):
         raise ValueError(f"model_states must be an integer >= 0 (0: off), got {model_states!r}")
+    if target_value_max is not None and (
+        isinstance(target_value_max, bool)
+        or not (isinstance(target_value_max, numbers.Real) and np.isfinite(target_value_max))
+    ):
+        raise ValueError(f"target_value_max must be a finite number or None (None: off), got {target_value_max!r}")
     if model_states and not model_actions:
         raise ValueError(
             f"model_states > 0 (got {model_states!r}) needs model_actions >= 1: the drawn states get the model's "

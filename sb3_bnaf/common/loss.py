@@ -38,6 +38,7 @@ def bellman_loss(
     hjb: HJBResidual | None = None,
     hjb_weight: float = 0.0,
     model_transitions: ModelTransitions | None = None,
+    target_value_max: float | None = None,
 ) -> tuple[th.Tensor, QuadraticParts]:
     """The loss of Q(s, u) against y = r + gamma (1 - done) V_target(s'), and the parts of Q at s.
 
@@ -47,13 +48,14 @@ def bellman_loss(
     times the mean squared HJB residual of V (:class:`~sb3_bnaf.common.hjb.HJBResidual`);
     ``model_transitions`` adds the same loss at K actions per replayed state that the problem's
     model steps (:class:`~sb3_bnaf.common.model_actions.ModelTransitions`), on value network 0.
+    ``target_value_max`` clips V_target(s') from above (a known bound on the return to come).
 
     A function of the networks (not a method) so that one ``torch.compile`` of it serves every
     model with the same architecture: the networks are arguments, not guarded constants.
     """
     discounts = replay_data.discounts if replay_data.discounts is not None else gamma
     with th.no_grad():
-        next_values = q_net_target.target_value(replay_data.next_observations).unsqueeze(-1)
+        next_values = _bounded(q_net_target.target_value(replay_data.next_observations), target_value_max).unsqueeze(-1)
         targets = (replay_data.rewards + (1 - replay_data.dones) * discounts * next_values).squeeze(-1)
     head = q_net.head
     # The buffer holds SB3's scaled actions; the head works in the environment's units.
@@ -77,9 +79,13 @@ def bellman_loss(
     if model_transitions is not None:
         obs_k, actions_k, rewards_k, next_obs_k, dones_k = model_transitions(replay_data.observations)
         with th.no_grad():
-            targets_k = rewards_k + (1 - dones_k) * gamma * q_net_target.target_value(next_obs_k)
+            targets_k = rewards_k + (1 - dones_k) * gamma * _bounded(q_net_target.target_value(next_obs_k), target_value_max)
         value = value + criterion(head.q_values(actions_k, q_net(obs_k)), targets_k)
     return value, parts
+
+
+def _bounded(values: th.Tensor, maximum: float | None) -> th.Tensor:
+    return values if maximum is None else values.clamp(max=maximum)
 
 
 @functools.cache
@@ -102,7 +108,12 @@ class BellmanLoss(nn.Module):
         self.online_parameter_names = tuple(f"q_net.{name}" for name, _ in q_net.named_parameters())
 
     def forward(
-        self, replay_data: ReplayBufferSamples, gamma: float, loss: str, centre_penalty: float = 0.0
+        self,
+        replay_data: ReplayBufferSamples,
+        gamma: float,
+        loss: str,
+        centre_penalty: float = 0.0,
+        target_value_max: float | None = None,
     ) -> tuple[th.Tensor, QuadraticParts]:
         """:func:`bellman_loss` of the two networks on a batch."""
         return bellman_loss(
@@ -113,6 +124,7 @@ class BellmanLoss(nn.Module):
             loss,
             centre_penalty,
             model_transitions=self.model_transitions,
+            target_value_max=target_value_max,
         )
 
 
@@ -123,6 +135,7 @@ def loss_and_gradients(
     gamma: float,
     loss: str,
     centre_penalty: float = 0.0,
+    target_value_max: float | None = None,
 ) -> tuple[th.Tensor, QuadraticParts, tuple[th.Tensor, ...]]:
     """The Bellman loss, the parts of Q, and the gradient of the loss by the online network's ``parameters``.
 
@@ -134,7 +147,8 @@ def loss_and_gradients(
 
     def loss_of(values: tuple[th.Tensor, ...]) -> tuple[th.Tensor, tuple[th.Tensor, dict[str, th.Tensor]]]:
         named = dict(zip(loss_module.online_parameter_names, values))
-        value, parts = th.func.functional_call(loss_module, named, (replay_data, gamma, loss, centre_penalty))
+        arguments = (replay_data, gamma, loss, centre_penalty, target_value_max)
+        value, parts = th.func.functional_call(loss_module, named, arguments)
         # torch.func returns tensors only: the parts by name, without an absent (None) entry.
         return value, (value, {name: part for name, part in parts._asdict().items() if part is not None})
 

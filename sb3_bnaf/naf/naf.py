@@ -75,6 +75,9 @@ class NAF(OffPolicyAlgorithm):
     :param model_states: beyond the paper, off by default (0; needs ``model_actions``): M observations per batch
         drawn off the visited ones (the time on the episode's grid, the state in the batch's bounding box), each
         with its ``model_actions`` model transitions: exploring starts for the model
+    :param target_value_max: beyond the paper, off by default (None): an upper bound on the return to come that
+        clips V_target(s') in the Bellman target against over-optimism (0 on the sb3_bnaf problems: every running
+        reward -(q + u^T r u) dt and every terminal reward sigma there is <= 0)
     :param torch_compile: compile the update with ``torch.compile``: the loss and, by ``torch.func.grad``, its
         gradient in one graph (GB-BNAF: the loss, then ``backward()``). See docs/benchmark/THROUGHPUT.md for the
         measured gain on CPU; the first update of a process compiles for 8-30 s; needs a C++ compiler
@@ -115,6 +118,7 @@ class NAF(OffPolicyAlgorithm):
         hjb_weight: float = 0.0,
         model_actions: int = 0,
         model_states: int = 0,
+        target_value_max: float | None = None,
         torch_compile: bool = False,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
@@ -127,7 +131,7 @@ class NAF(OffPolicyAlgorithm):
         check_arguments(
             batch_size=batch_size, tau=tau, gamma=gamma, loss=loss, max_grad_norm=max_grad_norm, centre_penalty=centre_penalty,
             hjb_weight=hjb_weight, n_steps=n_steps, optimize_memory_usage=optimize_memory_usage,
-            model_actions=model_actions, model_states=model_states,
+            model_actions=model_actions, model_states=model_states, target_value_max=target_value_max,
         )  # fmt: skip
         if learning_starts is None:
             learning_starts = int(batch_size)
@@ -163,6 +167,7 @@ class NAF(OffPolicyAlgorithm):
         self.hjb_weight = float(hjb_weight)
         self.model_actions = int(model_actions)
         self.model_states = int(model_states)
+        self.target_value_max = None if target_value_max is None else float(target_value_max)
         #: The environment's (integrator, substeps), for model_actions' transitions (kept when saved).
         self.model_integrator: tuple[str, int] | None = None
         self.torch_compile = bool(torch_compile)
@@ -354,6 +359,7 @@ class NAF(OffPolicyAlgorithm):
                 self.gamma,
                 self.loss,
                 self.centre_penalty,
+                self.target_value_max,
             )
             for parameter, gradient in zip(self._params, gradients):
                 parameter.grad = gradient
@@ -368,6 +374,7 @@ class NAF(OffPolicyAlgorithm):
             self._hjb,
             self.hjb_weight,
             self._model_transitions,
+            self.target_value_max,
         )
         self.policy.optimizer.zero_grad(set_to_none=True)
         loss.backward()

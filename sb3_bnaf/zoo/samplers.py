@@ -40,11 +40,11 @@ def set_search_options(enabled: bool, has_problem: bool = True) -> None:
     """Whether the samplers also search the options beyond the paper (off: the paper's settings only).
 
     :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty``, ``average_tau``, ``hjb_weight``,
-        ``scale_time``, ``model_actions``, ``model_states`` and ``lr_schedule`` (the learning rate constant or decaying
-        linearly to 0).
+        ``scale_time``, ``model_actions``, ``model_states``, ``target_value_max`` and ``lr_schedule`` (the learning
+        rate constant or decaying linearly to 0).
     :param has_problem: whether the environment exposes its problem (``hjb_weight``, ``scale_time``,
-        ``model_actions`` and ``model_states`` are searched only then: they need f, g, q, r, the horizon T, the whole
-        model).
+        ``model_actions``, ``model_states`` and ``target_value_max`` are searched only then: they need f, g, q,
+        r, the horizon T, the whole model, rewards known to be <= 0).
     """
     global _search_options, _search_with_problem
     _search_options, _search_with_problem = bool(enabled), bool(enabled and has_problem)
@@ -65,6 +65,8 @@ def _suggest_options(trial: optuna.Trial, params: dict[str, Any], free_centre: b
         params["model_actions"] = trial.suggest_categorical("model_actions", [0, 1, 4])
         if params["model_actions"]:  # the drawn states get model_actions' transitions
             params["model_states"] = trial.suggest_categorical("model_states", [0, 64, 128])
+        # Every reward of the sb3_bnaf problems is <= 0 (q >= 0, r > 0, sigma <= 0): so is the return to come.
+        params["target_value_max"] = trial.suggest_categorical("target_value_max", [None, 0.0])
     # 0: no averaged network (the policy acts with the online one).
     params["average_tau"] = trial.suggest_categorical("average_tau", [0.0, 0.01, 0.05])
     # "linear": the Zoo's lin_<rate>, down to 0 at the run's end (a final policy that has stopped moving).
