@@ -48,3 +48,6 @@ model_actions1:
 model_actions1_penalty:
   csv: screen_model_actions1_penalty.csv
   settings: "model_actions: 1 and centre_penalty: 0.01 (seed 1 only)"
+model_states128:
+  csv: screen_model_states128.csv
+  settings: "model_actions: 1 and model_states: 128 (both seeds stopped at episode 400)"
