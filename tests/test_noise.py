@@ -37,6 +37,25 @@ def test_ou_recursion_and_linear_decay_to_the_floor():
     np.testing.assert_allclose(first, 0.3 * np.random.normal(size=2))  # restarted from zero
 
 
+def test_every_kth_episode_without_noise_and_the_others_unchanged():
+    plain = DecayingOrnsteinUhlenbeckNoise(action_dim=1, sigma=0.3, decay_episodes=10)
+    greedy = DecayingOrnsteinUhlenbeckNoise(action_dim=1, sigma=0.3, decay_episodes=10, greedy_every=3)
+    episodes = []
+    for noise in (plain, greedy):
+        np.random.seed(0)
+        draws = []
+        for _ in range(7):
+            draws.append([noise()[0] for _ in range(4)])
+            noise.reset()
+        episodes.append(np.array(draws))
+    quiet = [2, 5]  # the 3rd and the 6th episode
+    assert np.all(episodes[1][quiet] == 0) and np.all(episodes[0][quiet] != 0)
+    loud = [0, 1, 3, 4, 6]  # the same noise as without the option: the process ran through the quiet ones
+    np.testing.assert_array_equal(episodes[1][loud], episodes[0][loud])
+    assert greedy.episodes == plain.episodes == 7 and greedy.factor == plain.factor  # the decay counts them too
+    assert DecayingOrnsteinUhlenbeckNoise(action_dim=1).greedy_every == 0  # off by default
+
+
 def test_a_reset_without_steps_is_not_an_episode():
     noise = DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=4)
     noise.reset()  # SB3 resets the noise when learn() starts
@@ -133,6 +152,8 @@ def test_chunked_learning_with_several_envs_counts_every_finished_episode():
         (dict(decay_episodes=0), "decay_episodes"),
         (dict(final_factor=2.0), "final_factor"),
         (dict(theta=-1.0), "theta"),
+        (dict(greedy_every=-1), "greedy_every must be an integer >= 0"),
+        (dict(greedy_every=2.5), "greedy_every must be an integer >= 0"),
     ],
 )
 def test_bad_arguments(kwargs, match):

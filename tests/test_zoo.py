@@ -179,9 +179,10 @@ def test_decaying_noise_from_the_file(tmp_path: Path) -> None:
 
 
 def test_decay_fraction_and_stray_noise_keys(tmp_path: Path) -> None:
-    hyperparams = {"noise_decay_fraction": 0.5, "noise_theta": 0.2, "noise_final_factor": 0.1}
+    hyperparams = {"noise_decay_fraction": 0.5, "noise_theta": 0.2, "noise_final_factor": 0.1, "noise_greedy_every": 4}
     model, _ = _manager(tmp_path, "naf", "sb3_bnaf/VanDerPol-v0", hyperparams, n_timesteps=2200).setup_experiment()
     assert model.action_noise.decay_episodes == 10  # half of 2200 / 110 episodes
+    assert model.action_noise.greedy_every == 4
     assert (model.action_noise._theta, model.action_noise.final_factor) == (0.2, 0.1)
     manager = _manager(tmp_path, "naf", "sb3_bnaf/VanDerPol-v0", {"noise_type": "normal", "noise_decay_episodes": 10})
     with pytest.raises(ValueError, match="only apply to noise_type 'decaying-ornstein-uhlenbeck'"):
@@ -262,6 +263,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         model_actions=4,
         model_states=64,
         target_value_max=0.0,
+        noise_greedy_every=5,
     )
     try:
         set_search_options(True, has_problem=True)
@@ -288,7 +290,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert model.policy.scale_time and model.q_net.observation_scale[0] == pytest.approx(1 / 11)
         assert model.model_actions == 4 and model._model_transitions.num_actions == 4
         assert model.model_states == 64 and model._model_transitions.num_states == 64
-        assert model.target_value_max == 0.0
+        assert model.target_value_max == 0.0 and kwargs["action_noise"].greedy_every == 5
         no_model = sample_bnaf_params(_fixed(squash="clip", **{**options, "model_actions": 0}), 1, 1, {})
         assert "model_states" not in no_model  # drawn states need the drawn actions
         assert model.lr_schedule(0.5) == learning_rate / 2

@@ -62,11 +62,20 @@ class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
         Restart value of the process (default zeros).
     action_dim:
         m, when ``mean`` is not given.
+    greedy_every:
+        Beyond the paper, off by default (0): every ``greedy_every``-th episode is played without
+        noise (the process still runs, so the other episodes draw the same noise). Its transitions
+        are the greedy policy's own: the critic sees the trajectory that the policy would deploy,
+        which the noisy episodes may never visit on an unstable problem (where its value is
+        otherwise an extrapolation). With several environments the copies share the episode
+        count, so the quiet episodes are those under way while the count is k·j − 1.
     """
 
     #: Whether a reset counts an episode (False only inside learn_start); a class attribute, so that a
     #: noise pickled before it existed counts too.
     _counting = True
+    #: Class default, so that a noise pickled before the option existed has it off.
+    greedy_every = 0
 
     def __init__(
         self,
@@ -79,6 +88,7 @@ class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
         final_factor: float = 0.01,
         initial_noise: np.ndarray | None = None,
         action_dim: int | None = None,
+        greedy_every: int = 0,
     ) -> None:
         if mean is None:
             if action_dim is None:
@@ -94,6 +104,9 @@ class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
             raise ValueError(f"theta must be >= 0 and dt > 0, got theta={theta}, dt={dt}")
         if not (0 <= final_factor <= initial_factor):
             raise ValueError(f"need 0 <= final_factor <= initial_factor, got {final_factor} and {initial_factor}")
+        if isinstance(greedy_every, bool) or not (isinstance(greedy_every, (int, np.integer)) and greedy_every >= 0):
+            raise ValueError(f"greedy_every must be an integer >= 0 (0: off), got {greedy_every!r}")
+        self.greedy_every = int(greedy_every)
         self._theta = theta
         self._dt = dt
         self.decay_episodes = int(decay_episodes)
@@ -112,6 +125,11 @@ class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
         return max(self.final_factor, self.initial_factor - slope * self._schedule.episodes)
 
     @property
+    def greedy_episode(self) -> bool:
+        """Whether the episode under way is played without noise (``greedy_every``)."""
+        return bool(self.greedy_every) and (self._schedule.episodes + 1) % self.greedy_every == 0
+
+    @property
     def episodes(self) -> int:
         """Finished episodes counted so far (by all copies together)."""
         return self._schedule.episodes
@@ -124,6 +142,8 @@ class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
         )
         self.noise_prev = noise
         self._steps_since_restart += 1
+        if self.greedy_episode:
+            return np.zeros_like(noise)
         return self.factor * noise
 
     def _restart(self) -> None:

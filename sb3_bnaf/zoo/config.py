@@ -33,7 +33,7 @@ DECAYING_OU = "decaying-ornstein-uhlenbeck"
 
 
 #: Hyperparameter keys of the decaying noise besides ``noise_type`` and ``noise_std``.
-DECAY_KEYS = ("noise_decay_episodes", "noise_decay_fraction", "noise_theta", "noise_final_factor")
+DECAY_KEYS = ("noise_decay_episodes", "noise_decay_fraction", "noise_theta", "noise_final_factor", "noise_greedy_every")
 
 
 #: Training budget in episodes assumed by the samplers when no experiment manager told them (the authors' runs).
@@ -123,6 +123,7 @@ def make_decaying_noise(
     decay_episodes: int,
     theta: float = 0.15,
     final_factor: float = 0.01,
+    greedy_every: int = 0,
 ) -> DecayingOrnsteinUhlenbeckNoise:
     """The authors' exploration noise for ``n_actions`` actions (mean 0, in SB3's [-1, 1] units)."""
     return DecayingOrnsteinUhlenbeckNoise(
@@ -131,6 +132,7 @@ def make_decaying_noise(
         decay_episodes=int(decay_episodes),
         theta=float(theta),
         final_factor=float(final_factor),
+        greedy_every=greedy_every,
     )
 
 

@@ -66,7 +66,8 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
       the environments it lists, ``ddpg``, ``td3``, ``sac`` read the project's ``hyperparams/<algo>.yml``;
     * ``noise_type: decaying-ornstein-uhlenbeck`` with ``noise_std`` (σ), ``noise_decay_episodes``
       (default 1000) or ``noise_decay_fraction`` (of the run's episodes; takes precedence), and optionally
-      ``noise_theta`` (0.15) and ``noise_final_factor`` (0.01);
+      ``noise_theta`` (0.15), ``noise_final_factor`` (0.01) and ``noise_greedy_every`` (0: off; every k-th
+      episode without noise);
     * the evaluation callback (``--eval-freq``) also logs J* and the optimality gap where J* is known;
     * a missing environment in a hyperparameter file is reported with the file and the
       environments it does cover;
@@ -156,6 +157,7 @@ class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
                 decay_episodes,
                 theta=hyperparams.get("noise_theta", 0.15),
                 final_factor=hyperparams.get("noise_final_factor", 0.01),
+                greedy_every=hyperparams.get("noise_greedy_every", 0),
             )
             # Several environments: copies that share one episode count, also for SB3's own algorithms
             # (DDPG, TD3, SAC), whose plain per-environment copies would each count their own.

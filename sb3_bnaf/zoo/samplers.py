@@ -40,8 +40,8 @@ def set_search_options(enabled: bool, has_problem: bool = True) -> None:
     """Whether the samplers also search the options beyond the paper (off: the paper's settings only).
 
     :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty``, ``average_tau``, ``hjb_weight``,
-        ``scale_time``, ``model_actions``, ``model_states``, ``target_value_max`` and ``lr_schedule`` (the learning
-        rate constant or decaying linearly to 0).
+        ``scale_time``, ``model_actions``, ``model_states``, ``target_value_max``, ``noise_greedy_every`` and
+        ``lr_schedule`` (the learning rate constant or decaying linearly to 0).
     :param has_problem: whether the environment exposes its problem (``hjb_weight``, ``scale_time``,
         ``model_actions``, ``model_states`` and ``target_value_max`` are searched only then: they need f, g, q,
         r, the horizon T, the whole model, rewards known to be <= 0).
@@ -67,6 +67,8 @@ def _suggest_options(trial: optuna.Trial, params: dict[str, Any], free_centre: b
             params["model_states"] = trial.suggest_categorical("model_states", [0, 64, 128])
         # Every reward of the sb3_bnaf problems is <= 0 (q >= 0, r > 0, sigma <= 0): so is the return to come.
         params["target_value_max"] = trial.suggest_categorical("target_value_max", [None, 0.0])
+    # 0: every episode explores (the paper's); k: every k-th episode is played without noise.
+    params["noise_greedy_every"] = trial.suggest_categorical("noise_greedy_every", [0, 2, 5])
     # 0: no averaged network (the policy acts with the online one).
     params["average_tau"] = trial.suggest_categorical("average_tau", [0.0, 0.01, 0.05])
     # "linear": the Zoo's lin_<rate>, down to 0 at the run's end (a final policy that has stopped moving).
@@ -125,7 +127,9 @@ def _to_model_kwargs(hyperparams: dict[str, Any], n_actions: int) -> dict[str, A
     if isinstance(kwargs["learning_rate"], str):  # "lin_<rate>", as the Zoo reads it from a file
         kwargs["learning_rate"] = linear_schedule(kwargs["learning_rate"].removeprefix("lin_"))
     decay_episodes = resolve_decay_episodes(kwargs, _tuning_budget_episodes, "sampled hyperparameters")
-    kwargs["action_noise"] = make_decaying_noise(n_actions, kwargs["noise_std"], decay_episodes)
+    kwargs["action_noise"] = make_decaying_noise(
+        n_actions, kwargs["noise_std"], decay_episodes, greedy_every=kwargs.get("noise_greedy_every", 0)
+    )
     for key in ("noise_type", "noise_std", *DECAY_KEYS):
         kwargs.pop(key, None)
     return kwargs
