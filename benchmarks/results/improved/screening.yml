@@ -51,3 +51,6 @@ model_actions1_penalty:
 model_states128:
   csv: screen_model_states128.csv
   settings: "model_actions: 1 and model_states: 128 (both seeds stopped at episode 400)"
+model_actions1_bound:
+  csv: screen_model_actions1_bound.csv
+  settings: "model_actions: 1 and target_value_max: 0.0"
