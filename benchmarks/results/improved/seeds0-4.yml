@@ -14,3 +14,6 @@ penalty:
 model_actions1:
   csv: screen_model_actions1.csv
   settings: "model_actions: 1 (seeds 0, 1 to episode 380: the eager loss; the rest compiled)"
+model_actions1_greedy5:
+  csv: screen_model_actions1_greedy5.csv
+  settings: "model_actions: 1 and noise_greedy_every: 5"
