@@ -906,3 +906,34 @@ def test_train_and_enjoy_fail_loudly_when_the_zoo_bypasses_their_hooks(monkeypat
     monkeypatch.setattr(rl_zoo3.train, "ExperimentManager", object)
     with pytest.raises(UnsupportedZooError, match=r"rl_zoo3\.train\.ExperimentManager is <class 'object'>"):
         cli_main(["train", "--algo", "naf", "--env", "sb3_bnaf/VanDerPol-v0"])
+
+
+# ======================================================================== the improved presets (issue #17)
+IMPROVED_FILES = sorted((hyperparams_folder() / "improved").glob("*.yml"))
+#: The keys a preset may change or add to the authors' entry: the options beyond the paper.
+OPTION_KEYS = {
+    "model_actions", "model_states", "target_value_max", "centre_penalty", "hjb_weight", "n_steps",
+    "noise_greedy_every", "noise_final_factor", "gradient_steps", "learning_rate",
+}  # fmt: skip
+
+
+def test_the_improved_presets_are_there() -> None:
+    assert [path.name for path in IMPROVED_FILES] == ["bnaf.yml"]  # keeps the test below from running on nothing
+
+
+@pytest.mark.parametrize("conf", IMPROVED_FILES, ids=lambda p: p.name)
+def test_an_improved_preset_is_the_authors_entry_plus_options(tmp_path: Path, conf: Path) -> None:
+    """Each entry is hyperparams/<algo>.yml's entry with options beyond the paper on top, and builds its model."""
+    algo = conf.stem
+    authors = yaml.safe_load((hyperparams_folder() / f"{algo}.yml").read_text())
+    for env_id, entry in yaml.safe_load(conf.read_text()).items():
+        changed = {key for key in {*entry, *authors[env_id]} if entry.get(key) != authors[env_id].get(key)}
+        assert changed and changed <= OPTION_KEYS, changed
+        model, _ = ExperimentManager(
+            argparse.Namespace(), algo, env_id, str(tmp_path), eval_freq=-1, config=str(conf)
+        ).setup_experiment()
+        assert type(model) is ALGO_CLASSES[algo]
+        for key in changed & {"model_actions", "model_states", "target_value_max", "centre_penalty"}:
+            assert getattr(model, key) == entry[key]
+        if "noise_greedy_every" in changed:
+            assert model.action_noise.greedy_every == entry["noise_greedy_every"]

@@ -56,7 +56,7 @@ model_actions1_bound:
   settings: "model_actions: 1 and target_value_max: 0.0"
 model_actions1_greedy5:
   csv: screen_model_actions1_greedy5.csv
-  settings: "model_actions: 1 and noise_greedy_every: 5 (every 5th episode without noise)"
+  settings: "model_actions: 1 and noise_greedy_every: 5 (every 5th episode without noise; seed 4 stopped at episode 320)"
 greedy5:
   csv: screen_greedy5.csv
   settings: "noise_greedy_every: 5"

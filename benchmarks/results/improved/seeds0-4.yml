@@ -16,4 +16,4 @@ model_actions1:
   settings: "model_actions: 1 (seeds 0, 1 to episode 380: the eager loss; the rest compiled)"
 model_actions1_greedy5:
   csv: screen_model_actions1_greedy5.csv
-  settings: "model_actions: 1 and noise_greedy_every: 5"
+  settings: "model_actions: 1 and noise_greedy_every: 5 (seed 4 stopped at episode 320: no seed-4 value lifts its IQM above the penalty's)"

@@ -1,0 +1,24 @@
+# BNAF presets of issue #17: the authors' entry (hyperparams/bnaf.yml) with the options beyond the paper
+# that the choice on seeds 0-4 kept (docs/benchmark/IMPROVED.md). Problems without an entry here keep the
+# authors' settings. Train with
+#   python -m sb3_bnaf.train --algo bnaf --env sb3_bnaf/VanDerPol-v0 --conf-file hyperparams/improved/bnaf.yml
+# The choice (rule in benchmarks/results/improved/seeds0-4.yml: the highest IQM of the final greedy return
+# over seeds 0-4, if above the authors' settings'): docs/benchmark/screening/seeds0-4/SEEDS0-4.md.
+
+# Van der Pol: the centre penalty 0.01. Seeds 0-4 (episode 1000): -0.148, -0.185, -0.137, -0.160, -0.148,
+# IQM -0.152 (the authors' settings: -0.283, -0.110, -0.152, -0.122, -0.395, IQM -0.186).
+sb3_bnaf/VanDerPol-v0:
+  n_timesteps: 110000
+  policy: 'MlpPolicy'
+  learning_rate: !!float 1e-3
+  batch_size: 128
+  tau: 0.01
+  gamma: 1.0
+  learning_starts: 128
+  train_freq: 1
+  gradient_steps: 1
+  noise_type: 'decaying-ornstein-uhlenbeck'
+  noise_std: 0.3
+  noise_decay_episodes: 1000
+  policy_kwargs: "dict(net_arch=[256, 128])"
+  centre_penalty: 0.01
