@@ -27,6 +27,7 @@ import os
 import sys
 import time
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 from huggingface_sb3 import EnvironmentName
@@ -36,8 +37,9 @@ from sb3_bnaf.common.evaluation import largest_step, total_variation
 from sb3_bnaf.plot_trajectory import agent_rollout, optimal_reference, plot_rollouts
 from sb3_bnaf.train import main as train_main
 from sb3_bnaf.zoo import episode_length
+from sb3_bnaf.zoo.config import file_entries, hyperparams_folder
 
-__all__ = ["ALGO", "ENV_ID", "EPISODES", "main"]
+__all__ = ["ALGO", "ENV_ID", "EPISODES", "improved_preset", "main"]
 
 ALGO = "gb_bnaf"
 ENV_ID = "sb3_bnaf/VanDerPol-v0"
@@ -48,11 +50,32 @@ EPISODES = 300
 EVAL_EVERY_EPISODES = 10
 
 
-def zoo_arguments(episodes: int, seed: int, folder: str) -> list[str]:
-    """The ``python -m sb3_bnaf.train`` arguments of the job."""
+def improved_preset(algo: str = ALGO, env_id: str = ENV_ID) -> Path | None:
+    """``hyperparams/improved/<algo>.yml`` where it has an entry for ``env_id``, else None.
+
+    A preset is written there only where the choice on seeds 0-4 found it better than the authors'
+    settings (issue #17, docs/benchmark/IMPROVED.md), so the job uses it where there is one.
+    """
+    path = hyperparams_folder() / "improved" / f"{algo}.yml"
+    return path if path.is_file() and env_id in file_entries(path) else None
+
+
+def settings_line(preset: Path | None, algo: str = ALGO) -> str:
+    """Which settings the job trains with, in words."""
+    if preset is not None:
+        return f"Settings: the improved preset {preset.parent.name}/{preset.name} (issue #17; docs/benchmark/IMPROVED.md)"
+    return (
+        f"Settings: the authors' (hyperparams/{algo}.yml); hyperparams/improved/ has no preset of {algo} for {ENV_ID} "
+        "(docs/benchmark/IMPROVED.md)"
+    )
+
+
+def zoo_arguments(episodes: int, seed: int, folder: str, preset: Path | None = None) -> list[str]:
+    """The ``python -m sb3_bnaf.train`` arguments of the job (``--conf-file preset`` where one is given)."""
     k = episode_length(ENV_ID)
     assert k is not None
-    return [
+    conf = [] if preset is None else ["--conf-file", str(preset)]
+    return [*conf,
         "--algo", ALGO,
         "--env", ENV_ID,
         "-n", str(episodes * k),
@@ -84,7 +107,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     output = args.output or os.path.join(args.log_folder, "gb_bnaf_vdp_trajectory.png")
 
-    zoo_args = zoo_arguments(args.episodes, args.seed, args.log_folder)
+    preset = improved_preset()
+    zoo_args = zoo_arguments(args.episodes, args.seed, args.log_folder, preset)
+    print(settings_line(preset), flush=True)
     print("python -m sb3_bnaf.train " + " ".join(zoo_args), flush=True)
     start = time.perf_counter()
     train_main(zoo_args)
@@ -101,6 +126,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     print()
     print(f"GB-BNAF on {ENV_ID}: {args.episodes} episodes in {train_time:.0f} s (seed {args.seed}); J* = {reference:.5f}")
+    print(f"  {settings_line(preset)}")
 
     def chatter(controls: np.ndarray) -> str:
         # How much the control chatters (issue #17): the optimal one changes smoothly.

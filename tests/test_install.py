@@ -42,6 +42,10 @@ def test_non_editable_install_finds_the_hyperparameter_files(tmp_path: Path) -> 
     for tuned in tuned_files:  # the Optuna-tuned files ship too (not the studies)
         assert (installed / "tuned" / tuned.name).read_text() == tuned.read_text()
     assert not (installed / "tuned" / "studies").exists()
+    improved_files = list((REPO / "hyperparams" / "improved").glob("*.yml"))
+    assert improved_files
+    for improved in improved_files:  # the presets of issue #17 (make train reads them) ship too
+        assert (installed / "improved" / improved.name).read_text() == improved.read_text()
 
     env = {**os.environ, "PYTHONPATH": str(target)}
     check = (

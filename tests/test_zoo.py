@@ -503,6 +503,7 @@ def test_main_job_runs(tmp_path: Path, capsys: pytest.CaptureFixture, quick_solv
     assert (tmp_path / "gb_bnaf_vdp_trajectory.png").is_file()
     assert re.search(r"final model +greedy return +-?[\d.]+ +gap J\* - return +-?[\d.]+", out), out
     assert "J* = " in out
+    assert "Settings: the authors' (hyperparams/gb_bnaf.yml); hyperparams/improved/ has no preset of gb_bnaf" in out
     # The chattering of the final model's control and of the optimal one, as the total variation and largest step.
     from sb3_bnaf.common.evaluation import largest_step, total_variation
     from sb3_bnaf.plot_trajectory import agent_rollout
@@ -937,3 +938,20 @@ def test_an_improved_preset_is_the_authors_entry_plus_options(tmp_path: Path, co
             assert getattr(model, key) == entry[key]
         if "noise_greedy_every" in changed:
             assert model.action_noise.greedy_every == entry["noise_greedy_every"]
+
+
+def test_main_job_uses_an_improved_preset_where_there_is_one(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import sb3_bnaf.main_job as main_job
+
+    assert main_job.improved_preset("gb_bnaf") is None  # none chosen for GB-BNAF on Van der Pol
+    assert main_job.improved_preset("bnaf") == hyperparams_folder() / "improved" / "bnaf.yml"
+    assert main_job.improved_preset("bnaf", "sb3_bnaf/TargetProblem-v0") is None  # no entry for that problem
+    folder = tmp_path / "hyperparams"
+    (folder / "improved").mkdir(parents=True)
+    (folder / "improved" / "gb_bnaf.yml").write_text("sb3_bnaf/VanDerPol-v0:\n  n_timesteps: 10\n")
+    monkeypatch.setattr(main_job, "hyperparams_folder", lambda: folder)
+    preset = main_job.improved_preset()
+    assert preset == folder / "improved" / "gb_bnaf.yml"
+    arguments = main_job.zoo_arguments(3, 0, "logs", preset)
+    assert arguments[:2] == ["--conf-file", str(preset)] and "--conf-file" not in main_job.zoo_arguments(3, 0, "logs")
+    assert main_job.settings_line(preset).startswith("Settings: the improved preset improved/gb_bnaf.yml")
