@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import numbers
+from typing import Any
 
 import numpy as np
 
 from sb3_bnaf.common.loss import LOSSES
 
-__all__ = ["check_arguments"]
+__all__ = ["check_arguments", "check_policy_options", "require_problem"]
 
 
 def check_arguments(
@@ -67,4 +68,27 @@ def check_arguments(
         raise ValueError(
             f"hjb_weight > 0 needs gamma = 1: the residual is the undiscounted HJB equation of the finite-horizon "
             f"problem, got gamma={gamma!r}"
+        )
+
+
+def check_policy_options(policy: Any, centre_penalty: float, algo_name: str) -> None:
+    """The options beyond the paper need what they act on: a clear error where the policy lacks it."""
+    if centre_penalty and not policy.free_centre:
+        raise ValueError(
+            f"centre_penalty acts on a centre that may leave U; {algo_name}'s centre is squashed into U "
+            "by construction (use BNAF, RB-BNAF or GB-BNAF, or centre_penalty=0)"
+        )
+    if centre_penalty and policy.centre_from == "gradient" and not policy.create_graph:
+        raise ValueError(
+            "centre_penalty > 0 for GB-BNAF needs policy_kwargs create_graph=True: its centre 1/2 r^-1 g^T grad_x V "
+            "is otherwise a constant of the loss, and the penalty would have no gradient"
+        )
+
+
+def require_problem(policy: Any, option: str) -> None:
+    """An option that reads the problem's model needs the problem, Δt_k and observations [t, x]."""
+    if policy.problem is None or policy.dt_k is None or not policy.time_in_observation:
+        raise ValueError(
+            f"{option} needs the problem (f, g, q, r), its step dt_k and observations [t, x]: use an environment "
+            "that exposes `problem` and `dt_k` (the sb3_bnaf/... environments) or pass policy_kwargs problem= and dt_k="
         )

@@ -20,7 +20,7 @@ from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, ReplayB
 from stable_baselines3.common.utils import get_parameters_by_name, polyak_update
 from stable_baselines3.common.vec_env import VecEnv
 
-from sb3_bnaf.common.arguments import check_arguments
+from sb3_bnaf.common.arguments import check_arguments, check_policy_options, require_problem
 from sb3_bnaf.common.hjb import HJBResidual
 from sb3_bnaf.common.loss import BellmanLoss, bellman_loss, compiled_bellman_loss, compiled_loss_and_gradients
 from sb3_bnaf.common.model_actions import ModelTransitions
@@ -196,7 +196,7 @@ class NAF(OffPolicyAlgorithm):
         super()._setup_model()
         self.q_net = self.policy.q_net
         self.q_net_target = self.policy.q_net_target
-        self._check_options()
+        check_policy_options(self.policy, self.centre_penalty, type(self).__name__)
         self._hjb = self._make_hjb_residual() if self.hjb_weight else None
         self._model_transitions = self._make_model_transitions() if self.model_actions else None
         compile_loss = self.torch_compile
@@ -237,35 +237,12 @@ class NAF(OffPolicyAlgorithm):
         self._batch_norm_stats_target = get_parameters_by_name(self.q_net_target, ["running_"])
         self._batch_norm_stats_average = [] if average is None else get_parameters_by_name(average, ["running_"])
 
-    def _check_options(self) -> None:
-        """The options beyond the paper need what they act on: a clear error where it is missing."""
-        policy = self.policy
-        if self.centre_penalty and not policy.free_centre:
-            raise ValueError(
-                f"centre_penalty acts on a centre that may leave U; {type(self).__name__}'s centre is squashed into U "
-                "by construction (use BNAF, RB-BNAF or GB-BNAF, or centre_penalty=0)"
-            )
-        if self.centre_penalty and policy.centre_from == "gradient" and not policy.create_graph:
-            raise ValueError(
-                "centre_penalty > 0 for GB-BNAF needs policy_kwargs create_graph=True: its centre 1/2 r^-1 g^T grad_x V "
-                "is otherwise a constant of the loss, and the penalty would have no gradient"
-            )
-
-    def _require_problem(self, option: str) -> None:
-        """An option that reads the problem's model needs the problem, Δt_k and observations [t, x]."""
-        policy = self.policy
-        if policy.problem is None or policy.dt_k is None or not policy.time_in_observation:
-            raise ValueError(
-                f"{option} needs the problem (f, g, q, r), its step dt_k and observations [t, x]: use an environment "
-                "that exposes `problem` and `dt_k` (the sb3_bnaf/... environments) or pass policy_kwargs problem= and dt_k="
-            )
-
     def _make_hjb_residual(self) -> HJBResidual:
-        self._require_problem("hjb_weight > 0")
+        require_problem(self.policy, "hjb_weight > 0")
         return HJBResidual(self.policy.problem, self.policy.dt_k).to(self.device)
 
     def _make_model_transitions(self) -> ModelTransitions:
-        self._require_problem("model_actions > 0 (it steps the problem's model)")
+        require_problem(self.policy, "model_actions > 0 (it steps the problem's model)")
         if self.env is not None and self.env.has_attr("integrator"):
             self.model_integrator = (self.env.get_attr("integrator", [0])[0], int(self.env.get_attr("substeps", [0])[0]))
         integrator, substeps = self.model_integrator or ("rk4", 10)
