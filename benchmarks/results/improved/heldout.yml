@@ -16,4 +16,4 @@ preset:
   settings: "hyperparams/improved/bnaf.yml (centre_penalty: 0.01)"
 ddpg:
   csv: heldout_ddpg.csv
-  settings: "the Zoo's DDPG, the authors' settings (hyperparams/ddpg.yml); seeds 5-7 (seeds 8, 9 unfinished at the session's end: their rows and checkpoints stay, resumable)"
+  settings: "the Zoo's DDPG, the authors' settings (hyperparams/ddpg.yml); seeds 5-9"
