@@ -60,12 +60,12 @@ def improved_preset(algo: str = ALGO, env_id: str = ENV_ID) -> Path | None:
     return path if path.is_file() and env_id in file_entries(path) else None
 
 
-def settings_line(preset: Path | None, algo: str = ALGO) -> str:
+def settings_line(preset: Path | None, algo: str = ALGO, env_id: str = ENV_ID) -> str:
     """Which settings the job trains with, in words."""
     if preset is not None:
         return f"Settings: the improved preset {preset.parent.name}/{preset.name} (issue #17; docs/benchmark/IMPROVED.md)"
     return (
-        f"Settings: the authors' (hyperparams/{algo}.yml); hyperparams/improved/ has no preset of {algo} for {ENV_ID} "
+        f"Settings: the authors' (hyperparams/{algo}.yml); hyperparams/improved/ has no preset of {algo} for {env_id} "
         "(docs/benchmark/IMPROVED.md)"
     )
 
