@@ -7,6 +7,9 @@
 
 # Van der Pol: the centre penalty 0.01. Seeds 0-4 (episode 1000): -0.148, -0.185, -0.137, -0.160, -0.148,
 # IQM -0.152 (the authors' settings: -0.283, -0.110, -0.152, -0.122, -0.395, IQM -0.186).
+# It did not hold up on the held-out seeds 5-9 (docs/benchmark/improved/HELDOUT.md): -0.630, -0.096, -0.117,
+# -0.357, -7.884 (median -0.357), where the authors' settings gave -0.078, -0.119, -0.110, -0.456, -0.304
+# (median -0.119). Kept as the record of the choice, not as a recommendation.
 sb3_bnaf/VanDerPol-v0:
   n_timesteps: 110000
   policy: 'MlpPolicy'

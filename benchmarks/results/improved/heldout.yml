@@ -3,7 +3,6 @@
 #   python -m sb3_bnaf.benchmark --workers 1 --algos bnaf --envs sb3_bnaf/VanDerPol-v0 --seeds 5,6,7,8,9 \
 #       --conf-file hyperparams/improved/bnaf.yml --torch-compile --csv benchmarks/results/improved/heldout_preset.csv \
 #       --runs-dir benchmarks/runs/improved/heldout_preset
-#   (not run yet, no time left in the session: the authors' BNAF on seeds 5-9)
 #   python -m sb3_bnaf.benchmark --workers 1 --algos bnaf --envs sb3_bnaf/VanDerPol-v0 --seeds 5,6,7,8,9 \
 #       --torch-compile --csv benchmarks/results/improved/heldout_paper.csv --runs-dir benchmarks/runs/improved/heldout_paper
 #   python -m sb3_bnaf.benchmark --workers 1 --algos ddpg --envs sb3_bnaf/VanDerPol-v0 --seeds 5,6,7,8,9 \
@@ -14,6 +13,9 @@
 preset:
   csv: heldout_preset.csv
   settings: "hyperparams/improved/bnaf.yml (centre_penalty: 0.01)"
+paper:
+  csv: heldout_paper.csv
+  settings: "the authors' BNAF (hyperparams/bnaf.yml); seeds 5-9, run after the choice"
 ddpg:
   csv: heldout_ddpg.csv
   settings: "the Zoo's DDPG, the authors' settings (hyperparams/ddpg.yml); seeds 5-9"
