@@ -33,3 +33,6 @@ rb_penalty:
 rb_model_actions1:
   csv: screen_dubins_rb_model_actions1.csv
   settings: "RB-BNAF, model_actions: 1"
+greedy5_lr_linear:
+  csv: screen_dubins_greedy5_lr_linear.csv
+  settings: "noise_greedy_every: 5 and learning_rate: lin_1e-3 (the two that passed the advance rule, together)"
