@@ -919,7 +919,7 @@ OPTION_KEYS = {
 
 
 def test_the_improved_presets_are_there() -> None:
-    assert [path.name for path in IMPROVED_FILES] == ["bnaf.yml"]  # keeps the test below from running on nothing
+    assert [path.name for path in IMPROVED_FILES] == ["bnaf.yml", "naf.yml"]  # keeps the test below from running on nothing
 
 
 @pytest.mark.parametrize("conf", IMPROVED_FILES, ids=lambda p: p.name)

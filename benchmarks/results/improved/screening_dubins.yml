@@ -1,6 +1,6 @@
 # The screening of issue #17 on the Dubins car (2026-12-18): NAF, the family's best there with the authors'
 # settings (RESULTS.md: median -0.370 over seeds 0-4, gap 0.216, target 0.20), seeds 0 and 1, 1000 episodes,
-# options on top of hyperparams/naf.yml (and two on RB-BNAF, the family's second there), each written by
+# options on top of hyperparams/naf.yml (and one on RB-BNAF, the family's second there), each written by
 #   python -m sb3_bnaf.benchmark --workers 1 --algos <naf|rb_bnaf> --envs sb3_bnaf/DubinsCar-v0 --seeds 0,1 --torch-compile \
 #       --hyperparams <settings> --csv benchmarks/results/improved/<csv> --runs-dir benchmarks/runs/improved/<csv stem>
 # The rule, fixed before the first screen finished: a candidate goes on to seeds 2-4 if the mean of its final
@@ -30,9 +30,6 @@ nstep5:
 rb_penalty:
   csv: screen_dubins_rb_penalty.csv
   settings: "RB-BNAF, centre_penalty: 0.01 (RB-BNAF's rule: beat its authors' mean -0.5225 of -0.3069, -0.7380)"
-rb_model_actions1:
-  csv: screen_dubins_rb_model_actions1.csv
-  settings: "RB-BNAF, model_actions: 1"
 greedy5_lr_linear:
   csv: screen_dubins_greedy5_lr_linear.csv
   settings: "noise_greedy_every: 5 and learning_rate: lin_1e-3 (the two that passed the advance rule, together)"

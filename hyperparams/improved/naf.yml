@@ -1,0 +1,25 @@
+# NAF presets of issue #17: the authors' entry (hyperparams/naf.yml) with the options beyond the paper that
+# the choice on seeds 0-4 kept (docs/benchmark/IMPROVED.md). Problems without an entry here keep the
+# authors' settings. Train with
+#   python -m sb3_bnaf.train --algo naf --env sb3_bnaf/DubinsCar-v0 --conf-file hyperparams/improved/naf.yml
+# The choice (rule in benchmarks/results/improved/seeds0-4.yml: the highest IQM of the final greedy return
+# over seeds 0-4, if above the authors' settings'): docs/benchmark/screening/seeds0-4/SEEDS0-4_DUBINS.md.
+
+# Dubins car: every 5th training episode without exploration noise. Seeds 0-4 (episode 1000): -0.398, -0.264,
+# -0.279, -0.695, -0.383, IQM -0.353 (learning_rate lin_1e-3: IQM -0.355; the authors' settings: -0.351,
+# -0.483, -0.300, -0.588, -0.370, IQM -0.401).
+sb3_bnaf/DubinsCar-v0:
+  n_timesteps: 63000
+  policy: 'MlpPolicy'
+  learning_rate: !!float 1e-3
+  batch_size: 128
+  tau: 0.01
+  gamma: 1.0
+  learning_starts: 128
+  train_freq: 1
+  gradient_steps: 1
+  noise_type: 'decaying-ornstein-uhlenbeck'
+  noise_std: 0.3
+  noise_decay_episodes: 1000
+  policy_kwargs: "dict(net_arch=[256, 128])"
+  noise_greedy_every: 5
