@@ -167,8 +167,15 @@ def report(
     out: Path,
     settings: dict[str, str] | None = None,
     keep: set[tuple[str, str]] | None = None,
+    presets: set[str] | None = None,
 ) -> str:
-    """IMPROVED.md (and a figure per problem beside it); returns its text. ``keep``: only these (algo, env) pairs."""
+    """IMPROVED.md (and a figure per problem beside it); returns its text.
+
+    ``keep``: only these (algo, env) pairs. ``presets``: the experiments chosen before these seeds were
+    run; where one of them has a family method on a problem, the comparison with the baselines is that
+    method's (on held-out seeds the best median among several would be a choice made on them), else
+    the family method with the best median.
+    """
     from sb3_bnaf.optimal import reference_value
 
     runs, variations = load_runs(experiments, seeds, keep)
@@ -195,9 +202,9 @@ def report(
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     figures: list[str] = []
-    comparisons = ["", "## The best of the family against the baselines", ""]
+    comparisons = ["", "## The preset (or the best of the family) against the baselines", ""]
     comparisons += [
-        "| problem | best of the family | its median gap | target | met | its TV / optimal TV | P(beats ddpg) "
+        "| problem | preset, else best of the family | its median gap | target | met | its TV / optimal TV | P(beats ddpg) "
         "| P(beats td3) | P(beats sac) |"
     ]
     comparisons += ["|---|---|---|---|---|---|---|---|---|"]
@@ -224,6 +231,7 @@ def report(
         # The best of the family at the furthest episode run (a run stopped early cannot win by its early score).
         furthest = max((stats[m]["episode"] for m in stats if m.algo in FAMILY), default=None)
         family = [m for m in stats if m.algo in FAMILY and stats[m]["episode"] == furthest]
+        family = [m for m in family if m.experiment in (presets or ())] or family
         if family:
             best = max(family, key=lambda m: stats[m]["median"])
             gap = optimum - stats[best]["median"]
@@ -269,14 +277,15 @@ def _relative(path: Path) -> str:
         return str(path)
 
 
-def read_experiments(path: Path) -> tuple[dict[str, Path], dict[str, str]]:
-    """name -> CSV path (relative to the file) and name -> settings, from an experiments YAML file."""
+def read_experiments(path: Path) -> tuple[dict[str, Path], dict[str, str], set[str]]:
+    """name -> CSV path (relative to the file), name -> settings and the names marked ``preset: true``."""
     entries = yaml.safe_load(path.read_text()) or {}
     paths = {name: (path.parent / entry["csv"]).resolve() for name, entry in entries.items()}
     missing = [str(p) for p in paths.values() if not p.exists()]
     if missing:
         raise FileNotFoundError(f"{path}: no such CSV {', '.join(missing)}")
-    return paths, {name: entry.get("settings", "") for name, entry in entries.items()}
+    presets = {name for name, entry in entries.items() if entry.get("preset", False) is True}
+    return paths, {name: entry.get("settings", "") for name, entry in entries.items()}, presets
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -288,7 +297,7 @@ def main(argv: list[str] | None = None) -> None:
         "--only", default=None, help="only these algo:env pairs, comma-separated (e.g. bnaf:sb3_bnaf/VanDerPol-v0)"
     )
     args = parser.parse_args(argv)
-    experiments, settings = read_experiments(args.experiments)
+    experiments, settings, presets = read_experiments(args.experiments)
     keep = None
     if args.only is not None:
         pairs = [pair.strip() for pair in args.only.split(",") if pair.strip()]
@@ -297,7 +306,7 @@ def main(argv: list[str] | None = None) -> None:
                 f"--only: comma-separated algo:env pairs expected (e.g. bnaf:sb3_bnaf/VanDerPol-v0), got {args.only!r}"
             )
         keep = {tuple(pair.split(":", 1)) for pair in pairs}
-    print(report(experiments, [int(s) for s in args.seeds.split(",")], args.out, settings, keep))
+    print(report(experiments, [int(s) for s in args.seeds.split(",")], args.out, settings, keep, presets))
 
 
 if __name__ == "__main__":

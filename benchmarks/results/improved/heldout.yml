@@ -7,15 +7,38 @@
 #       --torch-compile --csv benchmarks/results/improved/heldout_paper.csv --runs-dir benchmarks/runs/improved/heldout_paper
 #   python -m sb3_bnaf.benchmark --workers 1 --algos ddpg --envs sb3_bnaf/VanDerPol-v0 --seeds 5,6,7,8,9 \
 #       --csv benchmarks/results/improved/heldout_ddpg.csv --runs-dir benchmarks/runs/improved/heldout_ddpg
-# Report:
+# The Dubins car (chosen on seeds 0-4: hyperparams/improved/naf.yml), the same with
+#   --algos naf --envs sb3_bnaf/DubinsCar-v0 --conf-file hyperparams/improved/naf.yml   (heldout_dubins_preset)
+#   --algos naf --envs sb3_bnaf/DubinsCar-v0                                           (heldout_dubins_paper)
+#   --algos ddpg|td3|sac --envs sb3_bnaf/DubinsCar-v0 (no --torch-compile)             (heldout_dubins_<algo>)
+# Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
+# baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
-#       --only bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0 --out docs/benchmark/improved/HELDOUT.md
+#       --only bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0 \
+#       --out docs/benchmark/improved/HELDOUT.md
 preset:
   csv: heldout_preset.csv
   settings: "hyperparams/improved/bnaf.yml (centre_penalty: 0.01)"
+  preset: true
 paper:
   csv: heldout_paper.csv
   settings: "the authors' BNAF (hyperparams/bnaf.yml); seeds 5-9, run after the choice"
 ddpg:
   csv: heldout_ddpg.csv
   settings: "the Zoo's DDPG, the authors' settings (hyperparams/ddpg.yml); seeds 5-9"
+dubins_preset:
+  csv: heldout_dubins_preset.csv
+  settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5)"
+  preset: true
+dubins_paper:
+  csv: heldout_dubins_paper.csv
+  settings: "the authors' NAF (hyperparams/naf.yml)"
+dubins_ddpg:
+  csv: heldout_dubins_ddpg.csv
+  settings: "the Zoo's DDPG (hyperparams/ddpg.yml)"
+dubins_td3:
+  csv: heldout_dubins_td3.csv
+  settings: "SB3's TD3, DDPG's settings and noise (hyperparams/td3.yml)"
+dubins_sac:
+  csv: heldout_dubins_sac.csv
+  settings: "SB3's SAC, its own entropy tuning (hyperparams/sac.yml)"
