@@ -89,8 +89,8 @@ def test_report_from_two_experiments(tmp_path):
     with pytest.raises(SystemExit):
         main(["--experiments", str(tmp_path / "experiments.yml"), "--only", "bnaf", "--out", str(out)])
     # A preset chosen before the seeds were run is the one compared, though another method has the better median.
-    marked = (tmp_path / "experiments.yml").read_text().replace("settings: the authors'", "settings: the authors'\n  preset: true")
-    (tmp_path / "marked.yml").write_text(marked)
+    marked = (tmp_path / "experiments.yml").read_text()
+    (tmp_path / "marked.yml").write_text(marked.replace("settings: the authors'", "settings: the authors'\n  preset: true"))
     main(["--experiments", str(tmp_path / "marked.yml"), "--seeds", "5,6,7", "--out", str(out)])
     comparison = out.read_text().split("against the baselines")[1]
     # paper's BNAF: median -1.0 - 0.06 = -1.06, gap to the pendulum's J* (-0.0322...) about 1.03; DDPG wins every pair.
