@@ -228,7 +228,8 @@ def report(
                 f"{optimum - s['median']:.4f} | {s['iqm']:.4f} [{s['interval'][0]:.4f}, {s['interval'][1]:.4f}] | "
                 f"{s['normalised']:.3f} | {s['best_median']:.4f} | {_number(s['variation'], '.3f')} |"
             )
-        # The best of the family at the furthest episode run (a run stopped early cannot win by its early score).
+        # The family at the furthest episode run (a run stopped early cannot win by its early score); of it the
+        # marked presets where there are any, else the best median.
         furthest = max((stats[m]["episode"] for m in stats if m.algo in FAMILY), default=None)
         family = [m for m in stats if m.algo in FAMILY and stats[m]["episode"] == furthest]
         family = [m for m in family if m.experiment in (presets or ())] or family
