@@ -130,6 +130,11 @@ class DecayingOrnsteinUhlenbeckNoise(ActionNoise):
         return bool(self.greedy_every) and (self._schedule.episodes + 1) % self.greedy_every == 0
 
     @property
+    def at_episode_start(self) -> bool:
+        """Whether no noise has been drawn since the process restarted (the next draw is an episode's first)."""
+        return self._steps_since_restart == 0
+
+    @property
     def episodes(self) -> int:
         """Finished episodes counted so far (by all copies together)."""
         return self._schedule.episodes

@@ -81,6 +81,11 @@ class QuadraticPolicy(BasePolicy):
         states rather than in [0, 11] (Van der Pol); a fixed change of the networks' inputs, so V,
         grad_x V and the actions stay in the environment's units (not in the paper). Needs the
         problem and ``time_in_observation``.
+    keep_best_greedy:
+        False (default, the paper's). True: the policy also holds the best network of the noise-free
+        training episodes (``q_net_best``, its return ``best_greedy_return``) and ``predict(deterministic=True)``
+        acts with it, while the rollouts act with the online network; the algorithm fills it in
+        (:class:`~sb3_bnaf.common.selection.GreedyEpisodeSelection`; needs ``noise_greedy_every``; not in the paper).
     problem:
         A :class:`~sb3_bnaf.problems.ControlAffineProblem`; the algorithms fill it in from the
         environment. RB-BNAF and GB-BNAF read r and g from it.
@@ -116,6 +121,7 @@ class QuadraticPolicy(BasePolicy):
         n_value_networks: int = 1,
         average_tau: float | None = None,
         scale_time: bool = False,
+        keep_best_greedy: bool = False,
         problem: Any = None,
         control_cost: Any = None,
         control_matrix: Any = None,
@@ -169,6 +175,9 @@ class QuadraticPolicy(BasePolicy):
                 "[t, x] (time_in_observation=True); use an sb3_bnaf/... environment or pass policy_kwargs problem="
             )
         self.scale_time = bool(scale_time)
+        if not isinstance(keep_best_greedy, (bool, np.bool_)):
+            raise ValueError(f"keep_best_greedy must be True or False, got {keep_best_greedy!r}")
+        self.keep_best_greedy = bool(keep_best_greedy)
         self.activation_fn = activation_fn
         self.squash = squash
         self.create_graph = create_graph
@@ -232,15 +241,20 @@ class QuadraticPolicy(BasePolicy):
 
     def _build(self, lr_schedule: Schedule) -> None:
         self.q_net = self.make_q_net()
-        self.q_net_target = copy.deepcopy(self.q_net)
-        self.q_net_target.requires_grad_(False)
-        self.q_net_target.train(False)
+        self.q_net_target = self._frozen_copy(self.q_net)
         #: The averaged network the policy acts with (average_tau), or None: it acts with q_net.
         self.q_net_average: QuadraticQNetwork | None = None
         if self.average_tau is not None:
-            self.q_net_average = copy.deepcopy(self.q_net)
-            self.q_net_average.requires_grad_(False)
-            self.q_net_average.train(False)
+            self.q_net_average = self._frozen_copy(self.q_net)
+        #: keep_best_greedy: the frozen copy that plays a noise-free episode, and the best such copy so far.
+        self.q_net_candidate: QuadraticQNetwork | None = None
+        self.q_net_best: QuadraticQNetwork | None = None
+        #: Whether the rollouts act with q_net_candidate (set by the algorithm during a noise-free episode).
+        self.playing_candidate = False
+        if self.keep_best_greedy:
+            self.q_net_candidate, self.q_net_best = (self._frozen_copy(self.acting_net) for _ in range(2))
+            # A buffer, so that it is saved and loaded with the networks; -inf: no episode scored yet.
+            self.register_buffer("best_greedy_return", th.tensor(float("-inf"), dtype=th.float64))
         self.optimizer = self.optimizer_class(self.q_net.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
         # predict() computes the greedy action in numpy only where it is this package's own formula:
         # a subclass that overrides how the greedy action is made keeps its override.
@@ -249,6 +263,14 @@ class QuadraticPolicy(BasePolicy):
             and type(self).greedy_actions is QuadraticPolicy.greedy_actions
             and type(self.q_net).greedy is QuadraticQNetwork.greedy
         )
+
+    @staticmethod
+    def _frozen_copy(net: QuadraticQNetwork) -> QuadraticQNetwork:
+        """A copy that no optimizer steps (targets, averages, kept copies), in evaluation mode."""
+        copied = copy.deepcopy(net)
+        copied.requires_grad_(False)
+        copied.train(False)
+        return copied
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
         data = super()._get_constructor_parameters()
@@ -260,6 +282,7 @@ class QuadraticPolicy(BasePolicy):
             n_value_networks=self.n_value_networks,
             average_tau=self.average_tau,
             scale_time=self.scale_time,
+            keep_best_greedy=self.keep_best_greedy,
             problem=self.problem,
             control_cost=self.control_cost,
             control_matrix=self.control_matrix,
@@ -283,6 +306,16 @@ class QuadraticPolicy(BasePolicy):
     def acting_net(self) -> QuadraticQNetwork:
         """The network whose greedy action the policy plays: the average (``average_tau``) or the online one."""
         return self.q_net if self.q_net_average is None else self.q_net_average
+
+    def playing_net(self, deterministic: bool) -> QuadraticQNetwork:
+        """The network ``predict()`` acts with: with ``keep_best_greedy``, the best kept copy where
+        ``deterministic`` (once an episode was scored) and the candidate during a noise-free episode."""
+        if self.q_net_best is not None:
+            if deterministic and self.best_greedy_return.item() > -np.inf:
+                return self.q_net_best
+            if self.playing_candidate:
+                return self.q_net_candidate  # type: ignore[return-value]
+        return self.acting_net
 
     def _autograd_for_centre(self) -> contextlib.AbstractContextManager:
         # SB3's predict() runs under no_grad; the gradient-based centre needs autograd all the same.
@@ -311,7 +344,10 @@ class QuadraticPolicy(BasePolicy):
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
         # Always greedy: exploration noise is added by the algorithm, as for DDPG / TD3.
-        return self.greedy_actions(observation).detach()
+        if self.q_net_best is None:
+            return self.greedy_actions(observation).detach()
+        with self._autograd_for_centre():
+            return self.playing_net(deterministic).greedy(observation).detach()
 
     def predict(
         self,
@@ -334,7 +370,7 @@ class QuadraticPolicy(BasePolicy):
         self.set_training_mode(False)
         observation = observation.reshape(-1, *space.shape)
         with th.no_grad():
-            actions = self.acting_net.greedy_numpy(observation) if self._greedy_is_ours else None
+            actions = self.playing_net(deterministic).greedy_numpy(observation) if self._greedy_is_ours else None
             if actions is None:
                 # The head's buffer gives the device; SB3's `device` property walks all parameters (~30 us).
                 obs_tensor = th.as_tensor(observation, device=self.q_net.head.low.device)

@@ -30,6 +30,7 @@ from sb3_bnaf.common.numerics import flush_denormals
 from sb3_bnaf.common.policies import QuadraticPolicy, renamed_dt_k
 from sb3_bnaf.common.q_network import QuadraticQNetwork
 from sb3_bnaf.common.quadratic import QuadraticParts
+from sb3_bnaf.common.selection import GreedyEpisodeSelection
 from sb3_bnaf.naf.policies import MlpPolicy, NAFPolicy
 
 SelfNAF = TypeVar("SelfNAF", bound="NAF")
@@ -236,6 +237,7 @@ class NAF(OffPolicyAlgorithm):
         self._batch_norm_stats = get_parameters_by_name(self.q_net, ["running_"])
         self._batch_norm_stats_target = get_parameters_by_name(self.q_net_target, ["running_"])
         self._batch_norm_stats_average = [] if average is None else get_parameters_by_name(average, ["running_"])
+        self._greedy_selection = GreedyEpisodeSelection(self.policy) if self.policy.keep_best_greedy else None
 
     def _make_hjb_residual(self) -> HJBResidual:
         require_problem(self.policy, "hjb_weight > 0")
@@ -384,8 +386,26 @@ class NAF(OffPolicyAlgorithm):
             self.action_noise = self.action_noise.vectorized(self.n_envs)
         # SB3 resets the noise here; that is not an episode's end, and a continued episode keeps its noise.
         episode_continues = not reset_num_timesteps and self._last_obs is not None
+        if self._greedy_selection is not None:
+            self._greedy_selection.check(self.action_noise, self.n_envs)
         with learn_start(self.action_noise, episode_continues):
             return super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
+
+    def _sample_action(
+        self, learning_starts: int, action_noise: ActionNoise | None = None, n_envs: int = 1
+    ) -> tuple[np.ndarray, np.ndarray]:
+        if self._greedy_selection is not None:  # keep_best_greedy: a noise-free episode plays a frozen copy
+            self._greedy_selection.before_action(action_noise, self.num_timesteps >= learning_starts)  # type: ignore[arg-type]
+        return super()._sample_action(learning_starts, action_noise, n_envs)
+
+    def _store_transition(
+        self, replay_buffer: ReplayBuffer, buffer_action: np.ndarray, new_obs: Any, reward: np.ndarray, dones: np.ndarray,
+        infos: list[dict[str, Any]],
+    ) -> None:  # fmt: skip
+        if self._greedy_selection is not None:  # scored before SB3 resets the noise at an episode's end
+            original = self._vec_normalize_env.get_original_reward() if self._vec_normalize_env is not None else reward
+            self._greedy_selection.after_step(original, dones)
+        super()._store_transition(replay_buffer, buffer_action, new_obs, reward, dones, infos)
 
     def learn(
         self: SelfNAF,
@@ -407,21 +427,10 @@ class NAF(OffPolicyAlgorithm):
 
     def _excluded_save_params(self) -> list[str]:
         excluded = [
-            "q_net",
-            "q_net_target",
-            "_params",
-            "_target_params",
-            "_average_params",
-            "_batch_norm_stats",
-            "_batch_norm_stats_target",
-            "_mode_dependent",
-            "_last_parts",
-            "_loss_function",
-            "_loss_and_gradients",
-            "_bellman_loss_module",
-            "_hjb",
-            "_model_transitions",
-        ]
+            "q_net", "q_net_target", "_params", "_target_params", "_average_params", "_batch_norm_stats",
+            "_batch_norm_stats_target", "_mode_dependent", "_last_parts", "_loss_function", "_loss_and_gradients",
+            "_bellman_loss_module", "_hjb", "_model_transitions", "_greedy_selection",
+        ]  # fmt: skip
         return [*super()._excluded_save_params(), *excluded]
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
