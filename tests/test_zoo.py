@@ -251,6 +251,12 @@ def test_importing_the_zoo_package_changes_nothing_in_the_zoo() -> None:
     assert result.returncode == 0, result.stderr
 
 
+def model_policy_keeps_best(kwargs: dict) -> bool:
+    """Whether sampled kwargs build a BNAF whose policy keeps the best noise-free episode's network."""
+    model = CLASSES["bnaf"]("MlpPolicy", "sb3_bnaf/VanDerPol-v0", **kwargs)
+    return model.policy.q_net_best is not None and model._greedy_selection is not None
+
+
 def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
     options = dict(
         n_steps=5,
@@ -264,6 +270,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         model_states=64,
         target_value_max=0.0,
         noise_greedy_every=5,
+        keep_best_greedy=True,
     )
     try:
         set_search_options(True, has_problem=True)
@@ -278,8 +285,12 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
             "squash": "clip",
             "n_value_networks": 2,
             "scale_time": True,
+            "keep_best_greedy": True,
             "average_tau": 0.05,
         }
+        assert model_policy_keeps_best(sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {}))
+        no_quiet = sample_bnaf_params(_fixed(squash="clip", **{**options, "noise_greedy_every": 0}), 1, 1, {})
+        assert "keep_best_greedy" not in no_quiet["policy_kwargs"]  # no quiet episodes: nothing to keep
         assert (
             "average_tau"
             not in sample_bnaf_params(_fixed(squash="clip", **{**options, "average_tau": 0.0}), 1, 1, {})["policy_kwargs"]

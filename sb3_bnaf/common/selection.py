@@ -50,7 +50,7 @@ class GreedyEpisodeSelection:
             If ``n_envs`` is not 1 or the noise has no ``greedy_every``.
         """
         if n_envs != 1:
-            raise ValueError(f"keep_best_greedy=True scores the noise-free episodes of one environment: need n_envs=1, got {n_envs}")
+            raise ValueError(f"keep_best_greedy=True scores one environment's quiet episodes: n_envs must be 1, got {n_envs}")
         if not (isinstance(action_noise, DecayingOrnsteinUhlenbeckNoise) and action_noise.greedy_every >= 1):
             raise ValueError(
                 "keep_best_greedy=True keeps the best policy of the noise-free training episodes: it needs "

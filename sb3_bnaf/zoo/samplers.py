@@ -40,8 +40,8 @@ def set_search_options(enabled: bool, has_problem: bool = True) -> None:
     """Whether the samplers also search the options beyond the paper (off: the paper's settings only).
 
     :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty``, ``average_tau``, ``hjb_weight``,
-        ``scale_time``, ``model_actions``, ``model_states``, ``target_value_max``, ``noise_greedy_every`` and
-        ``lr_schedule`` (the learning rate constant or decaying linearly to 0).
+        ``scale_time``, ``model_actions``, ``model_states``, ``target_value_max``, ``noise_greedy_every`` (with
+        ``keep_best_greedy`` where it is not 0) and ``lr_schedule`` (the learning rate constant or decaying linearly to 0).
     :param has_problem: whether the environment exposes its problem (``hjb_weight``, ``scale_time``,
         ``model_actions``, ``model_states`` and ``target_value_max`` are searched only then: they need f, g, q,
         r, the horizon T, the whole model, rewards known to be <= 0).
@@ -69,6 +69,8 @@ def _suggest_options(trial: optuna.Trial, params: dict[str, Any], free_centre: b
         params["target_value_max"] = trial.suggest_categorical("target_value_max", [None, 0.0])
     # 0: every episode explores (the paper's); k: every k-th episode is played without noise.
     params["noise_greedy_every"] = trial.suggest_categorical("noise_greedy_every", [0, 2, 5])
+    if params["noise_greedy_every"]:  # the deployed policy: the best network those quiet episodes played
+        params["keep_best_greedy"] = trial.suggest_categorical("keep_best_greedy", [False, True])
     # 0: no averaged network (the policy acts with the online one).
     params["average_tau"] = trial.suggest_categorical("average_tau", [0.0, 0.01, 0.05])
     # "linear": the Zoo's lin_<rate>, down to 0 at the run's end (a final policy that has stopped moving).
@@ -101,6 +103,8 @@ def convert_naf_params(params: dict[str, Any]) -> dict[str, Any]:
     for key in ("squash", "create_graph", "n_value_networks", "scale_time"):
         if key in params:
             policy_kwargs[key] = params.pop(key)
+    if params.pop("keep_best_greedy", False):  # False: the paper's (no kept copy)
+        policy_kwargs["keep_best_greedy"] = True
     average_tau = params.pop("average_tau", 0.0)
     if average_tau:  # 0.0: the paper's acting network (average_tau=None)
         policy_kwargs["average_tau"] = average_tau

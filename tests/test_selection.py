@@ -1,0 +1,84 @@
+"""keep_best_greedy: the best network of the noise-free training episodes is the deployed policy (issue #17)."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.monitor import Monitor
+
+from sb3_bnaf import BNAF, NAF, DecayingOrnsteinUhlenbeckNoise
+from sb3_bnaf.common.evaluation import greedy_return
+
+ENV_ID = "sb3_bnaf/VanDerPol-v0"
+STEPS = 110  # Van der Pol's steps per episode
+LEARNING_STARTS = 128  # after the second episode has started: that quiet episode is random, not scored
+
+
+def _trained(algo: type, episodes: int, greedy_every: int, seed: int = 0) -> tuple[object, list[float]]:
+    env = Monitor(gym.make(ENV_ID))
+    noise = DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=episodes, greedy_every=greedy_every)
+    model = algo(
+        "MlpPolicy",
+        env,
+        action_noise=noise,
+        seed=seed,
+        learning_starts=LEARNING_STARTS,
+        batch_size=64,
+        policy_kwargs=dict(net_arch=[32, 32], keep_best_greedy=True),
+    )
+    model.learn(STEPS * episodes)
+    return model, env.get_episode_rewards()
+
+
+@pytest.mark.parametrize("algo", [NAF, BNAF])
+def test_the_deployed_policy_is_the_best_noise_free_episode(algo: type) -> None:
+    """Its greedy return is the best return of the quiet episodes played after learning started."""
+    greedy_every, episodes = 2, 8
+    model, returns = _trained(algo, episodes, greedy_every)
+    # Episode i (from 0) is quiet where (i + 1) % k == 0; it is scored if it starts once training has.
+    scored = [returns[i] for i in range(episodes) if (i + 1) % greedy_every == 0 and i * STEPS >= LEARNING_STARTS]
+    assert len(scored) == 3 and len(set(scored)) == 3  # three different quiet returns: a choice was made
+    best = max(scored)
+    # The best copy's own greedy episode gives the return that episode had: the copy played it frozen,
+    # while the online network trained on.
+    assert greedy_return(model, ENV_ID) == pytest.approx(best, rel=1e-6)
+    assert model.policy.best_greedy_return.item() == pytest.approx(best, rel=1e-5)  # float32 rewards summed
+    # The rollouts act with the online network; deterministic predictions with the kept copy.
+    policy = model.policy
+    assert policy.playing_net(False) is policy.q_net and policy.playing_net(True) is policy.q_net_best
+    obs, _ = gym.make(ENV_ID).reset()
+    online, _ = model.predict(obs, deterministic=False)
+    assert not np.allclose(online, model.predict(obs, deterministic=True)[0])  # two networks
+
+
+def test_the_kept_network_is_saved_and_loaded(tmp_path) -> None:
+    model, _ = _trained(NAF, 6, 3)
+    model.save(tmp_path / "model.zip")
+    loaded = NAF.load(tmp_path / "model.zip")
+    assert loaded.policy.best_greedy_return.item() == model.policy.best_greedy_return.item() > -np.inf
+    assert greedy_return(loaded, ENV_ID) == greedy_return(model, ENV_ID)
+
+
+def test_before_any_scored_episode_the_policy_acts_with_the_online_network() -> None:
+    model = NAF("MlpPolicy", ENV_ID, policy_kwargs=dict(keep_best_greedy=True))
+    assert model.policy.best_greedy_return.item() == -np.inf
+    assert model.policy.playing_net(True) is model.policy.q_net
+
+
+def test_keep_best_greedy_errors() -> None:
+    with pytest.raises(ValueError, match="keep_best_greedy must be True or False"):
+        NAF("MlpPolicy", ENV_ID, policy_kwargs=dict(keep_best_greedy="yes"))
+    for noise in (None, DecayingOrnsteinUhlenbeckNoise(action_dim=1, greedy_every=0)):
+        model = NAF("MlpPolicy", ENV_ID, action_noise=noise, policy_kwargs=dict(keep_best_greedy=True))
+        with pytest.raises(ValueError, match="noise_greedy_every"):
+            model.learn(10)
+    two = NAF(
+        "MlpPolicy",
+        make_vec_env(ENV_ID, n_envs=2),
+        action_noise=DecayingOrnsteinUhlenbeckNoise(action_dim=1, greedy_every=2),
+        policy_kwargs=dict(keep_best_greedy=True),
+    )
+    with pytest.raises(ValueError, match="n_envs must be 1, got 2"):
+        two.learn(10)
