@@ -10,9 +10,11 @@ control's total variation sum_i |u_{i+1} - u_i| (how much it chatters; the bench
 With --trajectory EVERY it also prints every EVERY-th step of each greedy episode (t, x, u, mu~, V(s) and
 the return still to come) beside the optimal solution's state and control at that step.
 It also prints the critic's value of the initial state z, V(z) = max_u Q(z, u) (DDPG: Q(z, pi(z))),
-against the return the greedy policy actually gets from z. Every reward of these problems is <= 0,
-so V(z) > 0 is over-optimism by construction; V(z) close to the return means a critic that is right
-about a policy that is not optimal.
+against the return the greedy policy actually gets from z. The network read is the online one
+(``policy.parts``); for a run with ``keep_best_greedy`` the last column is the kept copy's return (the
+one ``predict(deterministic=True)`` and the benchmark's CSV deploy), so the two can be compared. Every
+reward of these problems is <= 0, so V(z) > 0 is over-optimism by construction; V(z) close to the
+return means a critic that is right about a policy that is not optimal.
 
 Before the runs of each problem it prints the same saturation for the problem's optimal controls
 (``sb3_bnaf.optimal.solve`` at its defaults, row ``optimal``), the yardstick: a greedy policy that
@@ -95,6 +97,7 @@ def inspect(run_dir: Path, steps: list[dict[str, Any]] | None = None) -> dict[st
         total_variation=total_variation(np.array(greedy_actions)),
         centre_max_half_ranges=float(np.max(outside)),
         centre_median_half_ranges=float(np.median(outside)),
+        kept_return=float(model.policy.best_greedy_return) if getattr(model.policy, "q_net_best", None) else np.nan,
     )
 
 
@@ -125,16 +128,16 @@ def main() -> None:
     env_ids = {run: checkpoint_row(run)["env"] for run in args.runs}
     print(
         "| run | episode | greedy return | V(z) | steps saturated | total variation | max abs(mu~ - c)/s "
-        "| median abs(mu~ - c)/s |"
+        "| median abs(mu~ - c)/s | kept copy's return |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     trajectories: list[tuple[str, list[dict[str, Any]], Any]] = []
     for env_id in dict.fromkeys(env_ids.values()):
         solution = None
         if not args.no_optimal:
             solution = solve(env_id)
             value, fraction, variation = optimal_saturation(env_id, solution)
-            print(f"| optimal {env_id} | - | {value:.4f} | - | {fraction:.0%} | {variation:.3f} | - | - |")
+            print(f"| optimal {env_id} | - | {value:.4f} | - | {fraction:.0%} | {variation:.3f} | - | - | - |")
         for run_dir in (run for run in args.runs if env_ids[run] == env_id):
             steps: list[dict[str, Any]] = []
             r = inspect(run_dir, steps)
@@ -147,6 +150,7 @@ def main() -> None:
                 f"{r['saturated_fraction']:.0%}",
                 f"{r['total_variation']:.3f}",
                 *("-" if np.isnan(r[key]) else f"{r[key]:.2f}" for key in CENTRE_KEYS),
+                "-" if np.isnan(r["kept_return"]) else f"{r['kept_return']:.4f}",
             ]
             print("| " + " | ".join(cells) + " |", flush=True)
     if args.trajectory > 0:
