@@ -11,9 +11,17 @@
 # The rule, written before any of these runs finished: per pair, keep_best_greedy becomes the preset
 # (hyperparams/improved/<algo>.yml) if the IQM of its final greedy return over seeds 0-4 beats both the current
 # preset's and the authors' (Van der Pol: -0.152 and -0.186; Dubins car: -0.353 and -0.401); then seeds 5-9, once.
+# Added before they ran (same session, while the two pairs above trained): the two problems without a preset,
+# on the family's best algorithm there with the authors' settings (RESULTS.md),
+#   GB-BNAF, pendulum:        --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 (no --torch-compile: GB-BNAF trains eager)
+#       --hyperparams noise_greedy_every:5 "policy_kwargs:'dict(net_arch=[256, 128], keep_best_greedy=True)'"  (select_pendulum)
+#   NAF, target problem:      --algos naf --envs sb3_bnaf/TargetProblem-v0 --torch-compile, the same --hyperparams
+#                                                                                                         (select_target)
+# with the same rule against the authors' IQM over seeds 0-4 (pendulum -0.642, target problem -4.050).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/selection.yml --seeds 0,1,2,3,4 \
-#       --only bnaf:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0 --out docs/benchmark/screening/selection/SELECTION.md
+#       --only bnaf:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,gb_bnaf:sb3_bnaf/Pendulum-v0,naf:sb3_bnaf/TargetProblem-v0 \
+#       --out docs/benchmark/screening/selection/SELECTION.md
 paper:
   csv: ../paper.csv
   settings: "the authors' (hyperparams/<algo>.yml)"
@@ -23,3 +31,9 @@ select_vdp:
 select_dubins:
   csv: select_dubins.csv
   settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5), policy_kwargs keep_best_greedy=True"
+select_pendulum:
+  csv: select_pendulum.csv
+  settings: "noise_greedy_every: 5, policy_kwargs keep_best_greedy=True"
+select_target:
+  csv: select_target.csv
+  settings: "noise_greedy_every: 5, policy_kwargs keep_best_greedy=True"
