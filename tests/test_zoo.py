@@ -927,6 +927,8 @@ OPTION_KEYS = {
     "model_actions", "model_states", "target_value_max", "centre_penalty", "hjb_weight", "n_steps",
     "noise_greedy_every", "noise_final_factor", "gradient_steps", "learning_rate",
 }  # fmt: skip
+#: The policy keywords a preset may change or add to the authors' policy_kwargs: the options beyond the paper.
+POLICY_OPTION_KEYS = {"keep_best_greedy", "n_value_networks", "average_tau", "scale_time"}
 
 
 def test_the_improved_presets_are_there() -> None:
@@ -940,7 +942,10 @@ def test_an_improved_preset_is_the_authors_entry_plus_options(tmp_path: Path, co
     authors = yaml.safe_load((hyperparams_folder() / f"{algo}.yml").read_text())
     for env_id, entry in yaml.safe_load(conf.read_text()).items():
         changed = {key for key in {*entry, *authors[env_id]} if entry.get(key) != authors[env_id].get(key)}
-        assert changed and changed <= OPTION_KEYS, changed
+        ours, theirs = (eval(e.get("policy_kwargs", "dict()"), {"dict": dict}) for e in (entry, authors[env_id]))
+        changed_policy = {key for key in {*ours, *theirs} if ours.get(key) != theirs.get(key)}
+        assert changed_policy <= POLICY_OPTION_KEYS, changed_policy
+        assert changed and changed - {"policy_kwargs"} <= OPTION_KEYS, changed
         model, _ = ExperimentManager(
             argparse.Namespace(), algo, env_id, str(tmp_path), eval_freq=-1, config=str(conf)
         ).setup_experiment()
@@ -949,6 +954,8 @@ def test_an_improved_preset_is_the_authors_entry_plus_options(tmp_path: Path, co
             assert getattr(model, key) == entry[key]
         if "noise_greedy_every" in changed:
             assert model.action_noise.greedy_every == entry["noise_greedy_every"]
+        for key in changed_policy:
+            assert getattr(model.policy, key) == ours[key]
 
 
 def test_main_job_uses_an_improved_preset_where_there_is_one(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

@@ -5,9 +5,12 @@
 # The choice (rule in benchmarks/results/improved/seeds0-4.yml: the highest IQM of the final greedy return
 # over seeds 0-4, if above the authors' settings'): docs/benchmark/screening/seeds0-4/SEEDS0-4_DUBINS.md.
 
-# Dubins car: every 5th training episode without exploration noise. Seeds 0-4 (episode 1000): -0.398, -0.264,
-# -0.279, -0.695, -0.383, IQM -0.353 (learning_rate lin_1e-3: IQM -0.355; the authors' settings: -0.351,
-# -0.483, -0.300, -0.588, -0.370, IQM -0.401).
+# Dubins car: every 5th training episode without exploration noise (chosen first: seeds 0-4 (episode 1000)
+# -0.398, -0.264, -0.279, -0.695, -0.383, IQM -0.353; learning_rate lin_1e-3: IQM -0.355; the authors' settings:
+# -0.351, -0.483, -0.300, -0.588, -0.370, IQM -0.401; held out, seeds 5-9, it did not hold up: median -0.519,
+# one seed stuck at -13.576), and since the second choice (benchmarks/results/improved/selection.yml, its rule
+# fixed before the runs) the best network of those noise-free episodes deployed (keep_best_greedy=True):
+# seeds 0-4 -0.243, -0.204, -0.201, -0.285, -0.285, IQM -0.244.
 sb3_bnaf/DubinsCar-v0:
   n_timesteps: 63000
   policy: 'MlpPolicy'
@@ -21,5 +24,5 @@ sb3_bnaf/DubinsCar-v0:
   noise_type: 'decaying-ornstein-uhlenbeck'
   noise_std: 0.3
   noise_decay_episodes: 1000
-  policy_kwargs: "dict(net_arch=[256, 128])"
+  policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
   noise_greedy_every: 5
