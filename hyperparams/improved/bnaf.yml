@@ -9,7 +9,10 @@
 # IQM -0.152 (the authors' settings: -0.283, -0.110, -0.152, -0.122, -0.395, IQM -0.186).
 # It did not hold up on the held-out seeds 5-9 (docs/benchmark/improved/HELDOUT.md): -0.630, -0.096, -0.117,
 # -0.357, -7.884 (median -0.357), where the authors' settings gave -0.078, -0.119, -0.110, -0.456, -0.304
-# (median -0.119). Kept as the record of the choice, not as a recommendation.
+# (median -0.119). Replaced by the second choice (benchmarks/results/improved/selection.yml, its rule fixed
+# before the runs): every 5th training episode without noise, played by a frozen copy of the acting network,
+# and the best such copy deployed (keep_best_greedy=True), without the centre penalty. Seeds 0-4: -0.140, -0.083,
+# -0.087, -0.118, -0.094, IQM -0.100 (against the centre penalty's -0.152 and the authors' -0.186).
 sb3_bnaf/VanDerPol-v0:
   n_timesteps: 110000
   policy: 'MlpPolicy'
@@ -23,5 +26,5 @@ sb3_bnaf/VanDerPol-v0:
   noise_type: 'decaying-ornstein-uhlenbeck'
   noise_std: 0.3
   noise_decay_episodes: 1000
-  policy_kwargs: "dict(net_arch=[256, 128])"
-  centre_penalty: 0.01
+  policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
+  noise_greedy_every: 5
