@@ -25,6 +25,15 @@
 paper:
   csv: ../paper.csv
   settings: "the authors' (hyperparams/<algo>.yml)"
+penalty:
+  csv: screen_penalty.csv
+  settings: "centre_penalty: 0.01 (the Van der Pol preset before this choice)"
+greedy5:
+  csv: screen_greedy5.csv
+  settings: "noise_greedy_every: 5 alone (Van der Pol, seeds 0-1: the ablation)"
+dubins_greedy5:
+  csv: screen_dubins_greedy5.csv
+  settings: "noise_greedy_every: 5 alone (the Dubins preset before this choice)"
 select_vdp:
   csv: select_vdp.csv
   settings: "noise_greedy_every: 5, policy_kwargs keep_best_greedy=True"
