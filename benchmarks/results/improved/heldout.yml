@@ -11,15 +11,21 @@
 #   --algos naf --envs sb3_bnaf/DubinsCar-v0 --conf-file hyperparams/improved/naf.yml   (heldout_dubins_preset)
 #   --algos naf --envs sb3_bnaf/DubinsCar-v0                                           (heldout_dubins_paper)
 #   --algos ddpg|td3|sac --envs sb3_bnaf/DubinsCar-v0 (no --torch-compile)             (heldout_dubins_<algo>)
+# The second choice (benchmarks/results/improved/selection.yml: keep_best_greedy, chosen on seeds 0-4), the same
+# seeds, run once after that choice; the presets are now these two (the first ones stay as the record):
+#   --algos bnaf --envs sb3_bnaf/VanDerPol-v0 --conf-file hyperparams/improved/bnaf.yml --torch-compile   (heldout_select_vdp)
+#   --algos naf --envs sb3_bnaf/DubinsCar-v0 --conf-file hyperparams/improved/naf.yml --torch-compile     (heldout_select_dubins)
+#   --algos td3 --envs sb3_bnaf/VanDerPol-v0                                                               (heldout_td3)
+# (they ran as --hyperparams noise_greedy_every:5 "policy_kwargs:'dict(net_arch=[256, 128], keep_best_greedy=True)'"
+# on the authors' file and on the former naf.yml preset, which is the same entry).
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
-#       --only bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0 \
+#       --only bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,td3:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0 \
 #       --out docs/benchmark/improved/HELDOUT.md
 preset:
   csv: heldout_preset.csv
-  settings: "hyperparams/improved/bnaf.yml (centre_penalty: 0.01)"
-  preset: true
+  settings: "the first Van der Pol preset (centre_penalty: 0.01)"
 paper:
   csv: heldout_paper.csv
   settings: "the authors' BNAF (hyperparams/bnaf.yml); seeds 5-9, run after the choice"
@@ -28,8 +34,7 @@ ddpg:
   settings: "the Zoo's DDPG, the authors' settings (hyperparams/ddpg.yml); seeds 5-9"
 dubins_preset:
   csv: heldout_dubins_preset.csv
-  settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5)"
-  preset: true
+  settings: "the first Dubins preset (noise_greedy_every: 5)"
 dubins_paper:
   csv: heldout_dubins_paper.csv
   settings: "the authors' NAF (hyperparams/naf.yml)"
@@ -42,3 +47,14 @@ dubins_td3:
 dubins_sac:
   csv: heldout_dubins_sac.csv
   settings: "SB3's SAC, its own entropy tuning (hyperparams/sac.yml); seeds 5-7 (seed 8 stopped at episode 320, seed 9 not run: resumable)"
+select_vdp:
+  csv: heldout_select_vdp.csv
+  settings: "hyperparams/improved/bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True)"
+  preset: true
+select_dubins:
+  csv: heldout_select_dubins.csv
+  settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5, keep_best_greedy=True)"
+  preset: true
+td3:
+  csv: heldout_td3.csv
+  settings: "SB3's TD3, DDPG's settings and noise (hyperparams/td3.yml)"
