@@ -5,11 +5,13 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
+import torch as th
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.monitor import Monitor
 
 from sb3_bnaf import BNAF, NAF, DecayingOrnsteinUhlenbeckNoise
 from sb3_bnaf.common.evaluation import greedy_return
+from sb3_bnaf.common.selection import GreedyEpisodeSelection
 
 ENV_ID = "sb3_bnaf/VanDerPol-v0"
 STEPS = 110  # Van der Pol's steps per episode
@@ -65,6 +67,10 @@ def test_before_any_scored_episode_the_policy_acts_with_the_online_network() -> 
     model = NAF("MlpPolicy", ENV_ID, policy_kwargs=dict(keep_best_greedy=True))
     assert model.policy.best_greedy_return.item() == -np.inf
     assert model.policy.playing_net(True) is model.policy.q_net
+    # Off (the default), the policy's saved state is what it was before the option existed.
+    keys = NAF("MlpPolicy", ENV_ID).policy.state_dict()
+    assert not [key for key in keys if key.startswith(("q_net_best", "q_net_candidate", "best_greedy_return"))]
+    assert {key for key in model.policy.state_dict() if key.startswith("best_greedy")} == {"best_greedy_return"}
 
 
 def test_keep_best_greedy_errors() -> None:
@@ -82,3 +88,43 @@ def test_keep_best_greedy_errors() -> None:
     )
     with pytest.raises(ValueError, match="n_envs must be 1, got 2"):
         two.learn(10)
+
+
+class _Noise:
+    """What GreedyEpisodeSelection reads of the noise: whether an episode starts and whether it is quiet."""
+
+    at_episode_start = True
+    greedy_episode = True
+
+
+def test_the_kept_copy_is_the_best_one_not_the_last() -> None:
+    """Quiet episodes returning -1, -3, -2: the copy of the first is kept, and its return."""
+
+    policy = NAF("MlpPolicy", ENV_ID, policy_kwargs=dict(net_arch=[8], keep_best_greedy=True)).policy
+    selection, noise = GreedyEpisodeSelection(policy), _Noise()
+    bias = list(policy.q_net.parameters())[-1]
+    for marker, episode_return in ((1.0, -1.0), (3.0, -3.0), (2.0, -2.0)):
+        with th.no_grad():
+            bias.fill_(marker)  # tells the copies apart
+        noise.at_episode_start = True
+        selection.before_action(noise, learning_started=True)
+        assert policy.playing_net(False) is policy.q_net_candidate
+        noise.at_episode_start = False
+        with th.no_grad():
+            bias.fill_(-marker)  # the online network trains on: the candidate must not follow
+        selection.before_action(noise, learning_started=True)
+        selection.after_step(np.array([episode_return / 2]), np.array([False]))
+        selection.after_step(np.array([episode_return / 2]), np.array([True]))
+        assert policy.playing_net(False) is policy.q_net
+    assert policy.best_greedy_return.item() == -1.0
+    assert th.all(list(policy.q_net_best.parameters())[-1] == 1.0)
+
+
+def test_a_learn_that_ends_inside_a_quiet_episode_acts_online_after_it() -> None:
+    noise = DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=10, greedy_every=2)
+    model = NAF("MlpPolicy", ENV_ID, action_noise=noise, learning_starts=64, batch_size=64,
+                policy_kwargs=dict(net_arch=[16], keep_best_greedy=True))  # fmt: skip
+    model.learn(STEPS + 20)  # stops 20 steps into the second episode, a quiet one
+    assert model._greedy_selection.playing and model.policy.playing_net(False) is model.policy.q_net
+    model.learn(STEPS - 20, reset_num_timesteps=False)  # the rest of it: played and scored as one episode
+    assert model.policy.best_greedy_return.item() > -np.inf

@@ -26,7 +26,9 @@ class GreedyEpisodeSelection:
     The noise-free episodes are not an evaluation outside training: they are training episodes whose
     transitions go to the replay buffer as any other. On a problem with a random initial state or
     random dynamics one episode would be a noisy estimate, and the best of many noisy estimates is
-    biased upwards; the option is meant for deterministic problems.
+    biased upwards; the option is meant for deterministic problems. Under ``VecNormalize(norm_obs=True)``
+    the kept copy played with the observation statistics of its episode, which move on afterwards.
+    A checkpoint taken inside a quiet episode resumes with that episode unscored.
 
     Parameters
     ----------
