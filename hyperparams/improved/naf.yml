@@ -26,3 +26,23 @@ sb3_bnaf/DubinsCar-v0:
   noise_decay_episodes: 1000
   policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
   noise_greedy_every: 5
+
+# Target problem: the same two options (benchmarks/results/improved/selection.yml, its rule fixed before the
+# runs: the IQM over seeds 0-4 above the authors' -4.050). Seeds 0-4 (episode 1000): -1.119, -1.883, -3.088,
+# -1.591, -0.339, IQM -1.531 (the authors' settings: -5.796, -3.274, -4.201, -1.382, -4.674). The target gap
+# (0.5) is still far: median -1.591, gap 1.59.
+sb3_bnaf/TargetProblem-v0:
+  n_timesteps: 100000
+  policy: 'MlpPolicy'
+  learning_rate: !!float 1e-3
+  batch_size: 128
+  tau: 0.01
+  gamma: 1.0
+  learning_starts: 128
+  train_freq: 1
+  gradient_steps: 1
+  noise_type: 'decaying-ornstein-uhlenbeck'
+  noise_std: 0.3
+  noise_decay_episodes: 1000
+  policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
+  noise_greedy_every: 5

@@ -16,12 +16,13 @@
 #   --algos bnaf --envs sb3_bnaf/VanDerPol-v0 --conf-file hyperparams/improved/bnaf.yml --torch-compile   (heldout_select_vdp)
 #   --algos naf --envs sb3_bnaf/DubinsCar-v0 --conf-file hyperparams/improved/naf.yml --torch-compile     (heldout_select_dubins)
 #   --algos td3 --envs sb3_bnaf/VanDerPol-v0                                                               (heldout_td3)
+#   --algos naf --envs sb3_bnaf/TargetProblem-v0 --conf-file hyperparams/improved/naf.yml --torch-compile (heldout_select_target)
 # (they ran as --hyperparams noise_greedy_every:5 "policy_kwargs:'dict(net_arch=[256, 128], keep_best_greedy=True)'"
 # on the authors' file and on the former naf.yml preset, which is the same entry).
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
-#       --only bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,td3:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0 \
+#       --only bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,td3:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0,naf:sb3_bnaf/TargetProblem-v0 \
 #       --out docs/benchmark/improved/HELDOUT.md
 preset:
   csv: heldout_preset.csv
@@ -58,3 +59,7 @@ select_dubins:
 td3:
   csv: heldout_td3.csv
   settings: "SB3's TD3, DDPG's settings and noise (hyperparams/td3.yml)"
+select_target:
+  csv: heldout_select_target.csv
+  settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5, keep_best_greedy=True)"
+  preset: true

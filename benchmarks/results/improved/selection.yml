@@ -18,9 +18,11 @@
 #   NAF, target problem:      --algos naf --envs sb3_bnaf/TargetProblem-v0 --torch-compile, the same --hyperparams
 #                                                                                                         (select_target)
 # with the same rule against the authors' IQM over seeds 0-4 (pendulum -0.642, target problem -4.050).
+# The pendulum pair was not run (the session's cores went to the held-out runs and TD3 on Van der Pol); its
+# entry is left out below until its CSV exists (select_pendulum.csv, the command above).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/selection.yml --seeds 0,1,2,3,4 \
-#       --only bnaf:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,gb_bnaf:sb3_bnaf/Pendulum-v0,naf:sb3_bnaf/TargetProblem-v0 \
+#       --only bnaf:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,naf:sb3_bnaf/TargetProblem-v0 \
 #       --out docs/benchmark/screening/selection/SELECTION.md
 paper:
   csv: ../paper.csv
@@ -40,9 +42,6 @@ select_vdp:
 select_dubins:
   csv: select_dubins.csv
   settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5), policy_kwargs keep_best_greedy=True"
-select_pendulum:
-  csv: select_pendulum.csv
-  settings: "noise_greedy_every: 5, policy_kwargs keep_best_greedy=True"
 select_target:
   csv: select_target.csv
   settings: "noise_greedy_every: 5, policy_kwargs keep_best_greedy=True"
