@@ -9,7 +9,7 @@ import numpy as np
 
 from sb3_bnaf.common.loss import LOSSES
 
-__all__ = ["check_arguments", "check_policy_options", "require_problem"]
+__all__ = ["check_arguments", "check_policy_options", "check_unnormalised", "require_problem"]
 
 
 def check_arguments(
@@ -26,6 +26,7 @@ def check_arguments(
     model_actions: int = 0,
     model_states: int = 0,
     target_value_max: float | None = None,
+    action_smoothness: float = 0.0,
 ) -> None:
     """Raise a ``ValueError`` naming the first argument of :class:`~sb3_bnaf.NAF` out of its range.
 
@@ -41,7 +42,11 @@ def check_arguments(
         raise ValueError(f"loss must be one of {LOSSES}, got {loss!r}")
     if max_grad_norm is not None and not max_grad_norm > 0:
         raise ValueError(f"max_grad_norm must be > 0 or None, got {max_grad_norm!r}")
-    for name, weight in (("centre_penalty", centre_penalty), ("hjb_weight", hjb_weight)):
+    for name, weight in (
+        ("centre_penalty", centre_penalty),
+        ("hjb_weight", hjb_weight),
+        ("action_smoothness", action_smoothness),
+    ):
         if isinstance(weight, bool) or not (isinstance(weight, numbers.Real) and np.isfinite(weight) and weight >= 0):
             raise ValueError(f"{name} must be a finite number >= 0 (0: off), got {weight!r}")
     if isinstance(n_steps, bool) or not (isinstance(n_steps, (int, np.integer)) and n_steps >= 1):
@@ -71,7 +76,7 @@ def check_arguments(
         )
 
 
-def check_policy_options(policy: Any, centre_penalty: float, algo_name: str) -> None:
+def check_policy_options(policy: Any, centre_penalty: float, algo_name: str, action_smoothness: float = 0.0) -> None:
     """The options beyond the paper need what they act on: a clear error where the policy lacks it."""
     if centre_penalty and not policy.free_centre:
         raise ValueError(
@@ -82,6 +87,28 @@ def check_policy_options(policy: Any, centre_penalty: float, algo_name: str) -> 
         raise ValueError(
             "centre_penalty > 0 for GB-BNAF needs policy_kwargs create_graph=True: its centre 1/2 r^-1 g^T grad_x V "
             "is otherwise a constant of the loss, and the penalty would have no gradient"
+        )
+    if action_smoothness and policy.centre_from == "gradient" and not policy.create_graph:
+        raise ValueError(
+            "action_smoothness > 0 for GB-BNAF needs policy_kwargs create_graph=True: its greedy action, made from "
+            "grad_x V, is otherwise a constant of the loss, and the term would have no gradient"
+        )
+
+
+def check_unnormalised(algo_name: str, normalize: Any) -> None:
+    """An algorithm that reads the problem's model at the observation needs the raw observation and reward."""
+    if normalize is not None and normalize.norm_obs:
+        raise ValueError(
+            f"{algo_name} evaluates r(t, x), g(t, x) and grad_x V at the observation, which must be "
+            "the raw [t, x]: do not normalise observations (VecNormalize norm_obs / the Zoo's normalize)"
+        )
+    if normalize is not None and normalize.norm_reward:
+        # P = r dt and mu~ = 1/2 r^-1 g^T grad_x V hold for the raw reward -(q + u^T r u) dt. VecNormalize
+        # divides it by a running std of the return, which changes during training, so no fixed
+        # rescaling of r would be exact: refused.
+        raise ValueError(
+            f"{algo_name} builds Q from the problem's r, which is the scale of the raw reward: do not "
+            "normalise rewards (VecNormalize norm_reward=False; in the Zoo, normalize: \"{'norm_reward': False}\")"
         )
 
 
