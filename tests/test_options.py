@@ -173,42 +173,46 @@ def test_centre_penalty_errors():
         BNAF("MlpPolicy", ENV_ID, centre_penalty=-0.1)
 
 
-# ---------------------------------------------------------------------------------- action smoothness
-def greedy_steps(model, batch) -> np.ndarray:
-    """||mu(s') - mu(s)||^2 in half-ranges per transition, from predict() (scaled actions: (u - c) / s)."""
-    now, _ = model.predict(batch.observations.numpy(), deterministic=True)
-    after, _ = model.predict(batch.next_observations.numpy(), deterministic=True)
-    return np.square(after - now).sum(-1)
+# ---------------------------------------------------------------------------------- centre smoothness
+def centre_steps(model, batch) -> np.ndarray:
+    """||mu~(s') - mu~(s)||^2 in half-ranges of U per transition, from the full forward pass and the action space."""
+    # With autograd on: GB-BNAF's centre differentiates V.
+    now, after = (model.q_net(obs).centre.detach().double().numpy() for obs in (batch.observations, batch.next_observations))
+    half_range = (model.action_space.high - model.action_space.low) / 2
+    return np.square((after - now) / half_range).sum(-1)
 
 
 @pytest.mark.parametrize("algo, policy_kwargs", [(NAF, None), (BNAF, None), (GBBNAF, dict(create_graph=True))])
-def test_action_smoothness_is_the_mean_squared_step_of_the_greedy_action(algo, policy_kwargs):
-    model, batch = filled_model(algo, policy_kwargs=policy_kwargs, action_smoothness=0.5)
+def test_centre_smoothness_is_the_mean_squared_step_of_the_centre(algo, policy_kwargs):
+    model, batch = filled_model(algo, policy_kwargs=policy_kwargs, centre_smoothness=0.5)
     done = batch.dones.numpy()[:, 0]
     batch.dones[:3] = 1.0  # terminal transitions do not count
     without, _ = bellman_loss(model.q_net, model.q_net_target, batch, 1.0, "mse")
-    with_term, _ = bellman_loss(model.q_net, model.q_net_target, batch, 1.0, "mse", action_smoothness=0.5)
-    steps = greedy_steps(model, batch)
+    with_term, _ = bellman_loss(model.q_net, model.q_net_target, batch, 1.0, "mse", centre_smoothness=0.5)
+    steps = centre_steps(model, batch)
     mask = 1 - np.maximum(done, np.arange(len(done)) < 3)
     assert (steps * mask > 0).any()
     np.testing.assert_allclose((with_term - without).item(), 0.5 * np.mean(mask * steps), rtol=1e-4)
     model.q_net.zero_grad()
     (with_term - without).backward()
     assert sum(p.grad.abs().sum() for p in model.q_net.parameters() if p.grad is not None) > 0
+    if algo is NAF:  # NAF's centre is its greedy action: predict()'s scaled action (u - c) / s
+        greedy, _ = model.predict(batch.next_observations.numpy(), deterministic=True)
+        np.testing.assert_allclose(greedy, model.q_net(batch.next_observations).centre.detach().numpy(), atol=1e-6)
 
 
-def test_action_smoothness_makes_the_greedy_action_smoother_and_its_errors():
+def test_centre_smoothness_makes_the_centre_smoother_and_its_errors():
     steps = []
     for weight in (0.0, 10.0):
-        model, _ = filled_model(BNAF, action_smoothness=weight)
+        model, _ = filled_model(BNAF, centre_smoothness=weight)
         model.learn(300, reset_num_timesteps=False)
-        steps.append(greedy_steps(model, model.replay_buffer.sample(256)).mean())
-    assert steps[1] < 0.1 * steps[0]  # measured on this machine: 2e-3 of it (2.1e-7 against 1.1e-4)
+        steps.append(centre_steps(model, model.replay_buffer.sample(256)).mean())
+    assert steps[1] < 0.1 * steps[0]  # measured on this machine: 1e-4 of it (7.9e-8 against 7.6e-4)
     with pytest.raises(ValueError, match="create_graph=True"):
-        GBBNAF("MlpPolicy", ENV_ID, action_smoothness=1.0)
+        GBBNAF("MlpPolicy", ENV_ID, centre_smoothness=1.0)
     for bad in (-0.1, float("nan"), True):
-        with pytest.raises(ValueError, match="action_smoothness must be a finite number >= 0"):
-            NAF("MlpPolicy", ENV_ID, action_smoothness=bad)
+        with pytest.raises(ValueError, match="centre_smoothness must be a finite number >= 0"):
+            NAF("MlpPolicy", ENV_ID, centre_smoothness=bad)
 
 
 def test_options_train_under_torch_compile_with_the_eager_numbers():
@@ -223,7 +227,7 @@ def test_options_train_under_torch_compile_with_the_eager_numbers():
             batch_size=64,
             centre_penalty=1e-2,
             target_value_max=-0.05,
-            action_smoothness=1e-2,
+            centre_smoothness=1e-2,
             torch_compile=compiled,
             policy_kwargs=dict(n_value_networks=2),
         )

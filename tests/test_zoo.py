@@ -262,7 +262,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         n_steps=5,
         n_value_networks=2,
         centre_penalty=1e-3,
-        action_smoothness=1e-2,
+        centre_smoothness=1e-2,
         hjb_weight=0.1,
         average_tau=0.05,
         lr_schedule="linear",
@@ -303,7 +303,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert model.model_actions == 4 and model._model_transitions.num_actions == 4
         assert model.model_states == 64 and model._model_transitions.num_states == 64
         assert model.target_value_max == 0.0 and kwargs["action_noise"].greedy_every == 5
-        assert model.action_smoothness == 1e-2 and "action_smoothness" in sample_naf_params(_fixed(**options), 1, 1, {})
+        assert model.centre_smoothness == 1e-2 and "centre_smoothness" in sample_naf_params(_fixed(**options), 1, 1, {})
         no_model = sample_bnaf_params(_fixed(squash="clip", **{**options, "model_actions": 0}), 1, 1, {})
         assert "model_states" not in no_model  # drawn states need the drawn actions
         assert model.lr_schedule(0.5) == learning_rate / 2
@@ -312,7 +312,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert "centre_penalty" not in sample_gb_bnaf_params(_fixed(squash="tanh", create_graph=False, **options), 1, 1, {})
         assert "centre_penalty" in sample_gb_bnaf_params(_fixed(squash="tanh", create_graph=True, **options), 1, 1, {})
         gb_without_graph = sample_gb_bnaf_params(_fixed(squash="tanh", create_graph=False, **options), 1, 1, {})
-        assert "action_smoothness" not in gb_without_graph  # its greedy action would have no gradient
+        assert "centre_smoothness" not in gb_without_graph  # its greedy action would have no gradient
         set_search_options(True, has_problem=False)  # e.g. Pendulum-v1: no HJB term
         kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
         assert not {"hjb_weight", "model_actions", "model_states", "target_value_max"} & set(kwargs) and kwargs["n_steps"] == 5
@@ -320,7 +320,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
     finally:
         set_search_options(False)
     kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
-    assert not {"n_steps", "centre_penalty", "action_smoothness", "hjb_weight"} & set(kwargs)
+    assert not {"n_steps", "centre_penalty", "centre_smoothness", "hjb_weight"} & set(kwargs)
     assert kwargs["learning_rate"] == _BASE_PARAMS["learning_rate"]  # constant: the paper's
     assert not {"n_value_networks", "average_tau"} & set(kwargs["policy_kwargs"])
 
@@ -550,7 +550,7 @@ def test_optimize(tmp_path: Path, algo: str, search_options: bool) -> None:
     assert options <= params if search_options else not options & params
     for trial in trials:  # GB-BNAF's centre penalty and smoothness only with the loss through grad_x V
         assert ("centre_penalty" in trial.params) == (search_options and trial.params["create_graph"])
-        assert ("action_smoothness" in trial.params) == (search_options and trial.params["create_graph"])
+        assert ("centre_smoothness" in trial.params) == (search_options and trial.params["create_graph"])
     assert list((tmp_path / algo).glob("report_*.csv"))  # the Zoo's report (pandas)
 
 

@@ -26,7 +26,7 @@ def check_arguments(
     model_actions: int = 0,
     model_states: int = 0,
     target_value_max: float | None = None,
-    action_smoothness: float = 0.0,
+    centre_smoothness: float = 0.0,
 ) -> None:
     """Raise a ``ValueError`` naming the first argument of :class:`~sb3_bnaf.NAF` out of its range.
 
@@ -45,7 +45,7 @@ def check_arguments(
     for name, weight in (
         ("centre_penalty", centre_penalty),
         ("hjb_weight", hjb_weight),
-        ("action_smoothness", action_smoothness),
+        ("centre_smoothness", centre_smoothness),
     ):
         if isinstance(weight, bool) or not (isinstance(weight, numbers.Real) and np.isfinite(weight) and weight >= 0):
             raise ValueError(f"{name} must be a finite number >= 0 (0: off), got {weight!r}")
@@ -76,7 +76,7 @@ def check_arguments(
         )
 
 
-def check_policy_options(policy: Any, centre_penalty: float, algo_name: str, action_smoothness: float = 0.0) -> None:
+def check_policy_options(policy: Any, centre_penalty: float, algo_name: str, centre_smoothness: float = 0.0) -> None:
     """The options beyond the paper need what they act on: a clear error where the policy lacks it."""
     if centre_penalty and not policy.free_centre:
         raise ValueError(
@@ -88,10 +88,10 @@ def check_policy_options(policy: Any, centre_penalty: float, algo_name: str, act
             "centre_penalty > 0 for GB-BNAF needs policy_kwargs create_graph=True: its centre 1/2 r^-1 g^T grad_x V "
             "is otherwise a constant of the loss, and the penalty would have no gradient"
         )
-    if action_smoothness and policy.centre_from == "gradient" and not policy.create_graph:
+    if centre_smoothness and policy.centre_from == "gradient" and not policy.create_graph:
         raise ValueError(
-            "action_smoothness > 0 for GB-BNAF needs policy_kwargs create_graph=True: its greedy action, made from "
-            "grad_x V, is otherwise a constant of the loss, and the term would have no gradient"
+            "centre_smoothness > 0 for GB-BNAF needs policy_kwargs create_graph=True: its centre 1/2 r^-1 g^T grad_x V "
+            "is otherwise a constant of the loss, and the term would have no gradient"
         )
 
 

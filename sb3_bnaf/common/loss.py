@@ -39,7 +39,7 @@ def bellman_loss(
     hjb_weight: float = 0.0,
     model_transitions: ModelTransitions | None = None,
     target_value_max: float | None = None,
-    action_smoothness: float = 0.0,
+    centre_smoothness: float = 0.0,
 ) -> tuple[th.Tensor, QuadraticParts]:
     """The loss of Q(s, u) against y = r + gamma (1 - done) V_target(s'), and the parts of Q at s.
 
@@ -50,9 +50,9 @@ def bellman_loss(
     ``model_transitions`` adds the same loss at K actions per replayed state that the problem's
     model steps (:class:`~sb3_bnaf.common.model_actions.ModelTransitions`), on value network 0.
     ``target_value_max`` clips V_target(s') from above (a known bound on the return to come).
-    ``action_smoothness`` adds that weight times the mean over the batch's non-terminal transitions
-    of ||(mu(s') - mu(s)) / s_U||^2, the squared step of the greedy action in half-ranges of U (the
-    temporal term of CAPS, Mysore et al. 2021: against a greedy control that chatters).
+    ``centre_smoothness`` adds that weight times the mean over the batch's non-terminal transitions
+    of ||(mu~(s') - mu~(s)) / s_U||^2, the squared step of the centre in half-ranges of U (the
+    temporal term of CAPS, Mysore et al. 2021, on the centre: against a greedy control that chatters).
 
     A function of the networks (not a method) so that one ``torch.compile`` of it serves every
     model with the same architecture: the networks are arguments, not guarded constants.
@@ -85,9 +85,11 @@ def bellman_loss(
         with th.no_grad():
             targets_k = rewards_k + (1 - dones_k) * gamma * _bounded(q_net_target.target_value(next_obs_k), target_value_max)
         value = value + criterion(head.q_values(actions_k, q_net(obs_k)), targets_k)
-    if action_smoothness:
-        step = (q_net.greedy(replay_data.next_observations) - parts.greedy) / head.action_half_range
-        value = value + action_smoothness * ((1 - replay_data.dones) * step.square().sum(-1, keepdim=True)).mean()
+    if centre_smoothness:
+        # On the centre, not on the greedy action tanh(mu~): that step also shrinks as mu~ leaves U, and a penalty on it
+        # drove mu~ 9-71 half-ranges out, the action pinned at a bound (benchmarks/results/improved/smoothness.yml).
+        step = (q_net.centre_and_greedy(replay_data.next_observations)[0] - parts.centre) / head.action_half_range
+        value = value + centre_smoothness * ((1 - replay_data.dones) * step.square().sum(-1, keepdim=True)).mean()
     return value, parts
 
 
@@ -121,7 +123,7 @@ class BellmanLoss(nn.Module):
         loss: str,
         centre_penalty: float = 0.0,
         target_value_max: float | None = None,
-        action_smoothness: float = 0.0,
+        centre_smoothness: float = 0.0,
     ) -> tuple[th.Tensor, QuadraticParts]:
         """:func:`bellman_loss` of the two networks on a batch."""
         return bellman_loss(
@@ -133,7 +135,7 @@ class BellmanLoss(nn.Module):
             centre_penalty,
             model_transitions=self.model_transitions,
             target_value_max=target_value_max,
-            action_smoothness=action_smoothness,
+            centre_smoothness=centre_smoothness,
         )
 
 
@@ -145,7 +147,7 @@ def loss_and_gradients(
     loss: str,
     centre_penalty: float = 0.0,
     target_value_max: float | None = None,
-    action_smoothness: float = 0.0,
+    centre_smoothness: float = 0.0,
 ) -> tuple[th.Tensor, QuadraticParts, tuple[th.Tensor, ...]]:
     """The Bellman loss, the parts of Q, and the gradient of the loss by the online network's ``parameters``.
 
@@ -157,7 +159,7 @@ def loss_and_gradients(
 
     def loss_of(values: tuple[th.Tensor, ...]) -> tuple[th.Tensor, tuple[th.Tensor, dict[str, th.Tensor]]]:
         named = dict(zip(loss_module.online_parameter_names, values))
-        arguments = (replay_data, gamma, loss, centre_penalty, target_value_max, action_smoothness)
+        arguments = (replay_data, gamma, loss, centre_penalty, target_value_max, centre_smoothness)
         value, parts = th.func.functional_call(loss_module, named, arguments)
         # torch.func returns tensors only: the parts by name, without an absent (None) entry.
         return value, (value, {name: part for name, part in parts._asdict().items() if part is not None})

@@ -109,14 +109,19 @@ class QuadraticQNetwork(nn.Module):
 
     def greedy(self, obs: th.Tensor) -> th.Tensor:
         """mu(s), shape (B, m); a centre network alone gives it (V and L are not evaluated)."""
+        return self.centre_and_greedy(obs)[1]
+
+    def centre_and_greedy(self, obs: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
+        """The centre mu~(s) and the greedy action mu(s), each (B, m); a centre network alone gives them."""
         if self._centre_index is None:
-            return self(obs).greedy
+            parts = self(obs)
+            return parts.centre, parts.greedy
         i = self._centre_index
         if th.is_grad_enabled():
             raw_centre = self.mlp(self.features(obs), nets=slice(i, i + 1))[0]
         else:  # predict(): the lighter inference path of the same network
             raw_centre = self.mlp.forward_one(self.features(obs), i)
-        return self.head.centre_and_greedy(raw_centre[:, : self.centre_source.num_outputs])[1]
+        return self.head.centre_and_greedy(raw_centre[:, : self.centre_source.num_outputs])
 
     def greedy_numpy(self, obs: np.ndarray) -> np.ndarray | None:
         """mu(s) of a batch of flat observations, computed in numpy; None where it must be torch.

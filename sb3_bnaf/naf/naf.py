@@ -79,9 +79,9 @@ class NAF(OffPolicyAlgorithm):
     :param target_value_max: beyond the paper, off by default (None): an upper bound on the return to come that
         clips V_target(s') in the Bellman target against over-optimism (0 on the sb3_bnaf problems: every running
         reward -(q + u^T r u) dt and every terminal reward sigma there is <= 0)
-    :param action_smoothness: beyond the paper, off by default (0): the weight of the mean squared step of the
-        greedy action between the consecutive states of a replayed transition, ||(mu(s') - mu(s)) / s_U||^2 in
-        half-ranges of U (CAPS' temporal term; against chattering). GB-BNAF needs ``create_graph=True`` for it
+    :param centre_smoothness: beyond the paper, off by default (0): the weight of the mean squared step of the
+        centre between the consecutive states of a replayed transition, ||(mu~(s') - mu~(s)) / s_U||^2 in
+        half-ranges of U (CAPS' temporal term, on the centre; NAF's centre is mu). GB-BNAF needs ``create_graph=True``
     :param torch_compile: compile the update with ``torch.compile``: the loss and, by ``torch.func.grad``, its
         gradient in one graph (GB-BNAF: the loss, then ``backward()``). See docs/benchmark/THROUGHPUT.md for the
         measured gain on CPU; the first update of a process compiles for 8-30 s; needs a C++ compiler
@@ -123,7 +123,7 @@ class NAF(OffPolicyAlgorithm):
         model_actions: int = 0,
         model_states: int = 0,
         target_value_max: float | None = None,
-        action_smoothness: float = 0.0,
+        centre_smoothness: float = 0.0,
         torch_compile: bool = False,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
@@ -137,7 +137,7 @@ class NAF(OffPolicyAlgorithm):
             batch_size=batch_size, tau=tau, gamma=gamma, loss=loss, max_grad_norm=max_grad_norm, centre_penalty=centre_penalty,
             hjb_weight=hjb_weight, n_steps=n_steps, optimize_memory_usage=optimize_memory_usage,
             model_actions=model_actions, model_states=model_states, target_value_max=target_value_max,
-            action_smoothness=action_smoothness,
+            centre_smoothness=centre_smoothness,
         )  # fmt: skip
         if learning_starts is None:
             learning_starts = int(batch_size)
@@ -174,7 +174,7 @@ class NAF(OffPolicyAlgorithm):
         self.model_actions = int(model_actions)
         self.model_states = int(model_states)
         self.target_value_max = None if target_value_max is None else float(target_value_max)
-        self.action_smoothness = float(action_smoothness)
+        self.centre_smoothness = float(centre_smoothness)
         #: The environment's (integrator, substeps), for model_actions' transitions (kept when saved).
         self.model_integrator: tuple[str, int] | None = None
         self.torch_compile = bool(torch_compile)
@@ -203,7 +203,7 @@ class NAF(OffPolicyAlgorithm):
         super()._setup_model()
         self.q_net = self.policy.q_net
         self.q_net_target = self.policy.q_net_target
-        check_policy_options(self.policy, self.centre_penalty, type(self).__name__, self.action_smoothness)
+        check_policy_options(self.policy, self.centre_penalty, type(self).__name__, self.centre_smoothness)
         self._hjb = self._make_hjb_residual() if self.hjb_weight else None
         self._model_transitions = self._make_model_transitions() if self.model_actions else None
         compile_loss = self.torch_compile
@@ -333,7 +333,7 @@ class NAF(OffPolicyAlgorithm):
                 self.loss,
                 self.centre_penalty,
                 self.target_value_max,
-                self.action_smoothness,
+                self.centre_smoothness,
             )
             for parameter, gradient in zip(self._params, gradients):
                 parameter.grad = gradient
@@ -349,7 +349,7 @@ class NAF(OffPolicyAlgorithm):
             self.hjb_weight,
             self._model_transitions,
             self.target_value_max,
-            self.action_smoothness,
+            self.centre_smoothness,
         )
         self.policy.optimizer.zero_grad(set_to_none=True)
         loss.backward()

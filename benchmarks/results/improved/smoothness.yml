@@ -13,6 +13,18 @@
 #   more and its mean return is within 0.02 of the preset's (-0.112); of two that pass, the lower mean TV.
 # * Choice (seeds 0-4): it becomes the Van der Pol preset if its IQM return is >= -0.100 and its median TV < 2.15,
 #   or its median TV <= 1.54 (the 3x target) and its IQM return >= -0.110. Then seeds 5-9, once.
+# What happened (2026-12-21): the first version, action_smoothness, penalised the step of the greedy action
+# mu = tanh(mu~). With 0.01, seed 0's centre went 9-71 half-ranges out of U and its greedy action sat at -1 on every
+# step from the first quiet episodes on (kept copy -19.531 from episode 20 to 1000, the online network's final greedy
+# return -25.77, TV 0: benchmarks/inspect_run.py on its run); seed 1 was at -2.738 at episode 160. It fails the
+# screen's rule on seed 0 alone (a mean over seeds 0-1 of at most -9.8), so both were stopped and 0.1 was not run
+# (screen_smooth0.01.csv keeps seed 0 to episode 1000). The step of tanh(mu~) also shrinks as mu~ leaves U, so the
+# penalty rewarded saturation. The option now penalises the step of the centre mu~ itself (centre_smoothness; NAF's
+# centre is its greedy action). Registered before its runs, the same rule and preset:
+#   ... --seeds 0 --hyperparams centre_smoothness:0.01 --csv .../screen_csmooth0.01_seed0.csv   (one core)
+#   ... --seeds 1 --hyperparams centre_smoothness:0.01 --csv .../screen_csmooth0.01_seed1.csv   (the other core)
+# (two CSVs so that the two seeds run at once; the report reads them as one experiment: screen_csmooth0.01.csv,
+# their concatenation).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/smoothness.yml --seeds 0,1 \
 #       --only bnaf:sb3_bnaf/VanDerPol-v0 --out docs/benchmark/screening/smoothness/SMOOTHNESS.md
@@ -21,7 +33,7 @@ select_vdp:
   settings: "the Van der Pol preset (hyperparams/improved/bnaf.yml: noise_greedy_every: 5, keep_best_greedy=True)"
 smooth0.01:
   csv: screen_smooth0.01.csv
-  settings: "the preset and action_smoothness: 0.01"
-smooth0.1:
-  csv: screen_smooth0.1.csv
-  settings: "the preset and action_smoothness: 0.1"
+  settings: "the preset and a penalty 0.01 on the greedy action's step (the first version; seed 0 only)"
+csmooth0.01:
+  csv: screen_csmooth0.01.csv
+  settings: "the preset and centre_smoothness: 0.01"
