@@ -47,7 +47,7 @@ dubins_td3:
   settings: "SB3's TD3, DDPG's settings and noise (hyperparams/td3.yml)"
 dubins_sac:
   csv: heldout_dubins_sac.csv
-  settings: "SB3's SAC, its own entropy tuning (hyperparams/sac.yml); seeds 5-7 (seed 8 stopped at episode 320, seed 9 not run: resumable)"
+  settings: "SB3's SAC, its own entropy tuning (hyperparams/sac.yml)"
 select_vdp:
   csv: heldout_select_vdp.csv
   settings: "hyperparams/improved/bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True)"
