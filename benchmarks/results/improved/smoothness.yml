@@ -25,6 +25,11 @@
 #   ... --seeds 1 --hyperparams centre_smoothness:0.01 --csv .../screen_csmooth0.01_seed1.csv   (the other core)
 # (two CSVs so that the two seeds run at once; the report reads them as one experiment: screen_csmooth0.01.csv,
 # their concatenation).
+# Screen result (episode 1000): seed 0 -0.0716 (TV 1.063), seed 1 -0.1373 (TV 1.352): mean return -0.104 (the
+# preset's -0.112), mean TV 1.21 (the preset's 1.88, 36 % lower). It passes; seeds 2-4 run next (seeds0-4_csmooth0.01
+# _seed<N>.csv, one CSV per seed so that two run at once; their concatenation with seeds 0-1 is seeds0-4_csmooth0.01.csv).
+# Seeds 5-9 (heldout_csmooth_seed<N>.csv) are queued behind seed 4 and started when a core frees, to fit the session;
+# they are read only after the choice on seeds 0-4 is made.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/smoothness.yml --seeds 0,1 \
 #       --only bnaf:sb3_bnaf/VanDerPol-v0 --out docs/benchmark/screening/smoothness/SMOOTHNESS.md
