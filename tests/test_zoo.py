@@ -929,7 +929,7 @@ def test_train_and_enjoy_fail_loudly_when_the_zoo_bypasses_their_hooks(monkeypat
 IMPROVED_FILES = sorted((hyperparams_folder() / "improved").glob("*.yml"))
 #: The keys a preset may change or add to the authors' entry: the options beyond the paper.
 OPTION_KEYS = {
-    "model_actions", "model_states", "target_value_max", "centre_penalty", "hjb_weight", "n_steps",
+    "model_actions", "model_states", "target_value_max", "centre_penalty", "centre_smoothness", "hjb_weight", "n_steps",
     "noise_greedy_every", "noise_final_factor", "gradient_steps", "learning_rate",
 }  # fmt: skip
 #: The policy keywords a preset may change or add to the authors' policy_kwargs: the options beyond the paper.
@@ -955,7 +955,7 @@ def test_an_improved_preset_is_the_authors_entry_plus_options(tmp_path: Path, co
             argparse.Namespace(), algo, env_id, str(tmp_path), eval_freq=-1, config=str(conf)
         ).setup_experiment()
         assert type(model) is ALGO_CLASSES[algo]
-        for key in changed & {"model_actions", "model_states", "target_value_max", "centre_penalty"}:
+        for key in changed & {"model_actions", "model_states", "target_value_max", "centre_penalty", "centre_smoothness"}:
             assert getattr(model, key) == entry[key]
         if "noise_greedy_every" in changed:
             assert model.action_noise.greedy_every == entry["noise_greedy_every"]

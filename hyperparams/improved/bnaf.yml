@@ -13,6 +13,10 @@
 # before the runs): every 5th training episode without noise, played by a frozen copy of the acting network,
 # and the best such copy deployed (keep_best_greedy=True), without the centre penalty. Seeds 0-4: -0.140, -0.083,
 # -0.087, -0.118, -0.094, IQM -0.100 (against the centre penalty's -0.152 and the authors' -0.186).
+# Third choice (benchmarks/results/improved/smoothness.yml, its rule fixed before the runs): with it, the
+# penalty 0.01 on the centre's step between consecutive states (centre_smoothness, against the chattering).
+# Seeds 0-4: -0.072, -0.137, -0.067, -0.065, -0.158, IQM -0.092; the greedy control's TV median 1.35 (before
+# 2.15; the optimal control's 0.513).
 sb3_bnaf/VanDerPol-v0:
   n_timesteps: 110000
   policy: 'MlpPolicy'
@@ -28,3 +32,4 @@ sb3_bnaf/VanDerPol-v0:
   noise_decay_episodes: 1000
   policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
   noise_greedy_every: 5
+  centre_smoothness: 0.01

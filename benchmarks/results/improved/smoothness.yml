@@ -30,8 +30,11 @@
 # _seed<N>.csv, one CSV per seed so that two run at once; their concatenation with seeds 0-1 is seeds0-4_csmooth0.01.csv).
 # Seeds 5-9 (heldout_csmooth_seed<N>.csv) are queued behind seed 4 and started when a core frees, to fit the session;
 # they are read only after the choice on seeds 0-4 is made.
+# The choice (seeds 0-4, episode 1000): -0.0716, -0.1373, -0.0668, -0.0652, -0.1584, IQM -0.092 (the preset's
+# -0.100); TV 1.063, 1.352, 2.234, 0.779, 2.527, median 1.35 (the preset's 2.15; 3x the optimal is 1.54). Both
+# branches of the rule hold: centre_smoothness: 0.01 joins the Van der Pol preset (hyperparams/improved/bnaf.yml).
 # Report:
-#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/smoothness.yml --seeds 0,1 \
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/smoothness.yml --seeds 0,1,2,3,4 \
 #       --only bnaf:sb3_bnaf/VanDerPol-v0 --out docs/benchmark/screening/smoothness/SMOOTHNESS.md
 select_vdp:
   csv: select_vdp.csv
@@ -40,5 +43,5 @@ smooth0.01:
   csv: screen_smooth0.01.csv
   settings: "the preset and a penalty 0.01 on the greedy action's step (the first version; seed 0 only)"
 csmooth0.01:
-  csv: screen_csmooth0.01.csv
-  settings: "the preset and centre_smoothness: 0.01"
+  csv: seeds0-4_csmooth0.01.csv
+  settings: "the preset and centre_smoothness: 0.01 (seeds 0-1 the screen, 2-4 the choice)"
