@@ -19,6 +19,13 @@
 #   --algos naf --envs sb3_bnaf/TargetProblem-v0 --conf-file hyperparams/improved/naf.yml --torch-compile (heldout_select_target)
 # (they ran as --hyperparams noise_greedy_every:5 "policy_kwargs:'dict(net_arch=[256, 128], keep_best_greedy=True)'"
 # on the authors' file and on the former naf.yml preset, which is the same entry).
+# The third choice (benchmarks/results/improved/smoothness.yml: centre_smoothness 0.01 on top of the second preset),
+# run once after it, one seed per core and CSV (heldout_csmooth_seed<N>.csv; heldout_csmooth.csv is their
+# concatenation; seeds 5-6 started before seed 4 of the choice had finished, and were read after it):
+#   --algos bnaf --envs sb3_bnaf/VanDerPol-v0 --seeds N --conf-file hyperparams/improved/bnaf.yml --torch-compile
+#       --hyperparams centre_smoothness:0.01                                                          (heldout_csmooth)
+# SAC on Van der Pol (heldout_vdp_sac.csv) and DDPG on the target problem (heldout_target_ddpg.csv) are in
+# progress (resumable: the same commands as the Dubins car's peers); they join the report when all five seeds end.
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
@@ -50,7 +57,10 @@ dubins_sac:
   settings: "SB3's SAC, its own entropy tuning (hyperparams/sac.yml)"
 select_vdp:
   csv: heldout_select_vdp.csv
-  settings: "hyperparams/improved/bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True)"
+  settings: "the second Van der Pol preset (noise_greedy_every: 5, keep_best_greedy=True)"
+csmooth_vdp:
+  csv: heldout_csmooth.csv
+  settings: "hyperparams/improved/bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True, centre_smoothness: 0.01)"
   preset: true
 select_dubins:
   csv: heldout_select_dubins.csv
