@@ -83,16 +83,12 @@ def check_policy_options(policy: Any, centre_penalty: float, algo_name: str, cen
             f"centre_penalty acts on a centre that may leave U; {algo_name}'s centre is squashed into U "
             "by construction (use BNAF, RB-BNAF or GB-BNAF, or centre_penalty=0)"
         )
-    if centre_penalty and policy.centre_from == "gradient" and not policy.create_graph:
-        raise ValueError(
-            "centre_penalty > 0 for GB-BNAF needs policy_kwargs create_graph=True: its centre 1/2 r^-1 g^T grad_x V "
-            "is otherwise a constant of the loss, and the penalty would have no gradient"
-        )
-    if centre_smoothness and policy.centre_from == "gradient" and not policy.create_graph:
-        raise ValueError(
-            "centre_smoothness > 0 for GB-BNAF needs policy_kwargs create_graph=True: its centre 1/2 r^-1 g^T grad_x V "
-            "is otherwise a constant of the loss, and the term would have no gradient"
-        )
+    for name, weight in (("centre_penalty", centre_penalty), ("centre_smoothness", centre_smoothness)):
+        if weight and policy.centre_from == "gradient" and not policy.create_graph:
+            raise ValueError(
+                f"{name} > 0 for GB-BNAF needs policy_kwargs create_graph=True: its centre 1/2 r^-1 g^T grad_x V "
+                "is otherwise a constant of the loss, and the term would have no gradient"
+            )
 
 
 def check_unnormalised(algo_name: str, normalize: Any) -> None:
