@@ -3,7 +3,9 @@
 Every algorithm gets the same work: 256-128 ReLU networks, batch 128, one gradient step per
 environment step from the moment the buffer holds one batch, on ``sb3_bnaf/Pendulum-v0``. The runs
 alternate (A B C D E A B C D E ...) so that a change in the machine's load hits all of them alike,
-and the ratio to DDPG is taken between medians of the same run.
+and the ratio to DDPG is taken between medians of the same run. Each run also times its ``train()``
+calls (the gradient steps); the rest of a step (acting, the environment, the buffer) is alike work for
+every algorithm, so the table gives the ratio of the gradient steps alone beside the whole one's.
 
     python benchmarks/throughput.py [--steps 3000] [--repeats 3] [--n-envs 1] [--threads N] [--compile]
 
@@ -61,12 +63,25 @@ def build(name: str, n_envs: int, buffer_size: int = 100_000, torch_compile: boo
     )
 
 
-def steps_per_second(name: str, steps: int, n_envs: int, torch_compile: bool = False) -> float:
+def steps_per_second(name: str, steps: int, n_envs: int, torch_compile: bool = False) -> tuple[float, float]:
+    """(environment steps a second, the share of the timed wall clock spent in ``train()``: the gradient steps)."""
     model = build(name, n_envs, torch_compile=torch_compile)
     model.learn(256)  # warm-up: fills one batch and runs the first updates (not timed)
+    in_train = [0.0]
+    train = model.train
+
+    def timed_train(*args, **kwargs) -> None:
+        # The rest of an environment step (acting, the environment, the buffer) is the same work for every
+        # algorithm; the split shows how much of the ratio the gradient step alone would give.
+        started = time.perf_counter()
+        train(*args, **kwargs)
+        in_train[0] += time.perf_counter() - started
+
+    model.train = timed_train
     start = time.perf_counter()
     model.learn(steps, reset_num_timesteps=False)
-    return steps / (time.perf_counter() - start)
+    elapsed = time.perf_counter() - start
+    return steps / elapsed, in_train[0] / elapsed
 
 
 def buffer_memory() -> tuple[float, float]:
@@ -105,15 +120,25 @@ def main() -> None:
         f"torch_compile={args.compile}, subnormals {'kept' if args.no_flush else 'flushed'} in train()"
     )
     results: dict[str, list[float]] = {name: [] for name in names}
+    train_ms: dict[str, list[float]] = {name: [] for name in names}  # ms of train() per environment step
     for repeat in range(args.repeats):
         for name in names:  # alternate the algorithms within every repeat
-            results[name].append(steps_per_second(name, args.steps, args.n_envs, args.compile))
-            print(f"  repeat {repeat} {name:8s} {results[name][-1]:7.1f} steps/s", flush=True)
+            rate, train_share = steps_per_second(name, args.steps, args.n_envs, args.compile)
+            results[name].append(rate)
+            train_ms[name].append(1e3 * train_share / rate)
+            print(
+                f"  repeat {repeat} {name:8s} {rate:7.1f} steps/s, {1e3 / rate:.3f} ms a step, "
+                f"{train_ms[name][-1]:.3f} ms of it in train()",
+                flush=True,
+            )
     medians = {name: statistics.median(values) for name, values in results.items()}
-    print("\n| algorithm | median steps/s | ratio to DDPG |\n|---|---|---|")
+    train_medians = {name: statistics.median(values) for name, values in train_ms.items()}
+    print("\n| algorithm | median steps/s | ratio to DDPG | median ms in train() a step | train() ratio to DDPG |")
+    print("|---|---|---|---|---|")
     for name in names:
         ratio = medians[name] / medians["ddpg"] if "ddpg" in medians else float("nan")
-        print(f"| {name} | {medians[name]:.0f} | {ratio:.2f} |")
+        train_ratio = train_medians["ddpg"] / train_medians[name] if "ddpg" in train_medians else float("nan")
+        print(f"| {name} | {medians[name]:.0f} | {ratio:.2f} | {train_medians[name]:.3f} | {train_ratio:.2f} |")
     if not args.no_memory:
         arrays_mb, rss_mb = buffer_memory()
         print(f"\n1M-transition replay buffer ({ENV_ID}): arrays {arrays_mb:.1f} MiB, RSS growth {rss_mb:.1f} MiB")
