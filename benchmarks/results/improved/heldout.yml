@@ -24,12 +24,16 @@
 # concatenation; seeds 5-6 started before seed 4 of the choice had finished, and were read after it):
 #   --algos bnaf --envs sb3_bnaf/VanDerPol-v0 --seeds N --conf-file hyperparams/improved/bnaf.yml --torch-compile
 #       --hyperparams centre_smoothness:0.01                                                          (heldout_csmooth)
-# SAC on Van der Pol (heldout_vdp_sac.csv) and DDPG on the target problem (heldout_target_ddpg.csv) are in
-# progress (resumable: the same commands as the Dubins car's peers); they join the report when all five seeds end.
+# The peers on the other problems, the same commands as the Dubins car's (one core each; seeds 5-7 of SAC on Van der
+# Pol and of DDPG on the target problem ran as one process per pair, the later seeds one process and CSV each,
+# heldout_<pair>_seed<N>.csv, whose rows were then added to the pair's CSV or concatenated into it):
+#   --algos sac --envs sb3_bnaf/VanDerPol-v0                                              (heldout_vdp_sac)
+#   --algos ddpg|td3|sac --envs sb3_bnaf/TargetProblem-v0                                 (heldout_target_<algo>)
+# A pair joins the report (--only) when all five of its seeds have ended.
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
-#       --only bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,td3:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0,naf:sb3_bnaf/TargetProblem-v0 \
+#       --only bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,td3:sb3_bnaf/VanDerPol-v0,sac:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0,naf:sb3_bnaf/TargetProblem-v0 \
 #       --out docs/benchmark/improved/HELDOUT.md
 preset:
   csv: heldout_preset.csv
@@ -73,3 +77,6 @@ select_target:
   csv: heldout_select_target.csv
   settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5, keep_best_greedy=True)"
   preset: true
+vdp_sac:
+  csv: heldout_vdp_sac.csv
+  settings: "SB3's SAC, its own entropy tuning (hyperparams/sac.yml)"
