@@ -937,7 +937,8 @@ POLICY_OPTION_KEYS = {"keep_best_greedy", "n_value_networks", "average_tau", "sc
 
 
 def test_the_improved_presets_are_there() -> None:
-    assert [path.name for path in IMPROVED_FILES] == ["bnaf.yml", "naf.yml"]  # keeps the test below from running on nothing
+    # Keeps the test below from running on nothing.
+    assert [path.name for path in IMPROVED_FILES] == ["bnaf.yml", "gb_bnaf.yml", "naf.yml"]
 
 
 @pytest.mark.parametrize("conf", IMPROVED_FILES, ids=lambda p: p.name)

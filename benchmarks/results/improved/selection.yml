@@ -18,11 +18,13 @@
 #   NAF, target problem:      --algos naf --envs sb3_bnaf/TargetProblem-v0 --torch-compile, the same --hyperparams
 #                                                                                                         (select_target)
 # with the same rule against the authors' IQM over seeds 0-4 (pendulum -0.642, target problem -4.050).
-# The pendulum pair was not run (the session's cores went to the held-out runs and TD3 on Van der Pol); its
-# entry is left out below until its CSV exists (select_pendulum.csv, the command above).
+# The pendulum pair was not run then (the session's cores went to the held-out runs and TD3 on Van der Pol). It
+# ran on 2026-12-21 as registered, one seed per core and CSV (select_pendulum_seed<N>.csv; select_pendulum.csv is
+# their concatenation): -0.228, -0.220, -0.220, -0.219, -0.253, IQM -0.223 against the authors' -0.642, so by the
+# rule it is the pendulum's preset (hyperparams/improved/gb_bnaf.yml). Its greedy controls chatter (TV 44-76).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/selection.yml --seeds 0,1,2,3,4 \
-#       --only bnaf:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,naf:sb3_bnaf/TargetProblem-v0 \
+#       --only bnaf:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,naf:sb3_bnaf/TargetProblem-v0,gb_bnaf:sb3_bnaf/Pendulum-v0 \
 #       --out docs/benchmark/screening/selection/SELECTION.md
 paper:
   csv: ../paper.csv
@@ -44,4 +46,7 @@ select_dubins:
   settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5), policy_kwargs keep_best_greedy=True"
 select_target:
   csv: select_target.csv
+  settings: "noise_greedy_every: 5, policy_kwargs keep_best_greedy=True"
+select_pendulum:
+  csv: select_pendulum.csv
   settings: "noise_greedy_every: 5, policy_kwargs keep_best_greedy=True"

@@ -1,0 +1,26 @@
+# GB-BNAF presets of issue #17: the authors' entry (hyperparams/gb_bnaf.yml) with the options beyond the paper
+# that the choice on seeds 0-4 kept (docs/benchmark/IMPROVED.md). Problems without an entry here keep the
+# authors' settings. Train with
+#   python -m sb3_bnaf.train --algo gb_bnaf --env sb3_bnaf/Pendulum-v0 --conf-file hyperparams/improved/gb_bnaf.yml
+
+# Pendulum: every 5th training episode without exploration noise, and the best network of those noise-free
+# episodes deployed (keep_best_greedy=True). Chosen by the rule of benchmarks/results/improved/selection.yml,
+# fixed before the runs (the IQM over seeds 0-4 above the authors' -0.642): seeds 0-4 (episode 1000) -0.228,
+# -0.220, -0.220, -0.219, -0.253, IQM -0.223 (the authors' settings: -0.693, -0.652, -0.580, -1.951, -0.394).
+# The target gap (0.10) is not reached (median -0.220, gap 0.19), and the deployed controls chatter between
+# the bounds (total variation 44-76).
+sb3_bnaf/Pendulum-v0:
+  n_timesteps: 50000
+  policy: 'MlpPolicy'
+  learning_rate: !!float 1e-3
+  batch_size: 128
+  tau: 0.01
+  gamma: 1.0
+  learning_starts: 128
+  train_freq: 1
+  gradient_steps: 1
+  noise_type: 'decaying-ornstein-uhlenbeck'
+  noise_std: 0.3
+  noise_decay_episodes: 1000
+  policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
+  noise_greedy_every: 5
