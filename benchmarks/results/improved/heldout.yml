@@ -30,10 +30,15 @@
 #   --algos sac --envs sb3_bnaf/VanDerPol-v0                                              (heldout_vdp_sac)
 #   --algos ddpg|td3|sac --envs sb3_bnaf/TargetProblem-v0                                 (heldout_target_<algo>)
 # A pair joins the report (--only) when all five of its seeds have ended.
+# The pendulum's preset (chosen on seeds 0-4 by selection.yml's rule; hyperparams/improved/gb_bnaf.yml), run once
+# after the choice, one seed per core and CSV (heldout_select_pendulum_seed<N>.csv, concatenated):
+#   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
+#       (no --torch-compile: GB-BNAF trains eager)                                    (heldout_select_pendulum)
+#   --algos ddpg|td3|sac --envs sb3_bnaf/Pendulum-v0                                  (heldout_pendulum_<algo>)
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
-#       --only bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,td3:sb3_bnaf/VanDerPol-v0,sac:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0,naf:sb3_bnaf/TargetProblem-v0,ddpg:sb3_bnaf/TargetProblem-v0,td3:sb3_bnaf/TargetProblem-v0 \
+#       --only bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,td3:sb3_bnaf/VanDerPol-v0,sac:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0,naf:sb3_bnaf/TargetProblem-v0,ddpg:sb3_bnaf/TargetProblem-v0,td3:sb3_bnaf/TargetProblem-v0,gb_bnaf:sb3_bnaf/Pendulum-v0 \
 #       --out docs/benchmark/improved/HELDOUT.md
 preset:
   csv: heldout_preset.csv
@@ -86,3 +91,7 @@ target_td3:
 target_ddpg:
   csv: heldout_target_ddpg.csv
   settings: "the Zoo's DDPG (hyperparams/ddpg.yml)"
+select_pendulum:
+  csv: heldout_select_pendulum.csv
+  settings: "hyperparams/improved/gb_bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True)"
+  preset: true
