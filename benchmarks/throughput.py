@@ -4,7 +4,7 @@ Every algorithm gets the same work: 256-128 ReLU networks, batch 128, one gradie
 environment step from the moment the buffer holds one batch, on ``sb3_bnaf/Pendulum-v0``. The runs
 alternate (A B C D E A B C D E ...) so that a change in the machine's load hits all of them alike,
 and the ratio to DDPG is taken between medians of the same run. Each run also times its ``train()``
-calls (the gradient steps); the rest of a step (acting, the environment, the buffer) is alike work for
+calls (the gradient steps); the rest of a step (acting, the environment, the buffer) is the same work for
 every algorithm, so the table gives the ratio of the gradient steps alone beside the whole one's.
 
     python benchmarks/throughput.py [--steps 3000] [--repeats 3] [--n-envs 1] [--threads N] [--compile]
@@ -25,6 +25,7 @@ import platform
 import resource
 import statistics
 import time
+from typing import Any
 from unittest import mock
 
 import numpy as np
@@ -70,7 +71,7 @@ def steps_per_second(name: str, steps: int, n_envs: int, torch_compile: bool = F
     in_train = [0.0]
     train = model.train
 
-    def timed_train(*args, **kwargs) -> None:
+    def timed_train(*args: Any, **kwargs: Any) -> None:
         # The rest of an environment step (acting, the environment, the buffer) is the same work for every
         # algorithm; the split shows how much of the ratio the gradient step alone would give.
         started = time.perf_counter()
