@@ -7,8 +7,9 @@
 # episodes deployed (keep_best_greedy=True). Chosen by the rule of benchmarks/results/improved/selection.yml,
 # fixed before the runs (the IQM over seeds 0-4 above the authors' -0.642): seeds 0-4 (episode 1000) -0.228,
 # -0.220, -0.220, -0.219, -0.253, IQM -0.223 (the authors' settings: -0.693, -0.652, -0.580, -1.951, -0.394).
-# The target gap (0.10) is not reached (median -0.220, gap 0.19), and the deployed controls chatter between
-# the bounds (total variation 44-76).
+# The target gap (0.10) is not reached (median -0.220, gap 0.19), and the deployed controls chatter (total
+# variation 44-76, the optimal control's 11.9). Held out (seeds 5-9): -0.264, -0.194, -0.210, -0.225, -0.227,
+# median -0.225 (gap 0.193).
 sb3_bnaf/Pendulum-v0:
   n_timesteps: 50000
   policy: 'MlpPolicy'
