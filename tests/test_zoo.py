@@ -932,6 +932,8 @@ OPTION_KEYS = {
     "model_actions", "model_states", "target_value_max", "centre_penalty", "centre_smoothness", "hjb_weight", "n_steps",
     "noise_greedy_every", "noise_final_factor", "gradient_steps", "learning_rate",
 }  # fmt: skip
+#: The option keys that the algorithm keeps as attributes of the same name.
+MODEL_ATTRIBUTE_KEYS = {"model_actions", "model_states", "target_value_max", "centre_penalty", "centre_smoothness"}
 #: The policy keywords a preset may change or add to the authors' policy_kwargs: the options beyond the paper.
 POLICY_OPTION_KEYS = {"keep_best_greedy", "n_value_networks", "average_tau", "scale_time"}
 
@@ -956,7 +958,7 @@ def test_an_improved_preset_is_the_authors_entry_plus_options(tmp_path: Path, co
             argparse.Namespace(), algo, env_id, str(tmp_path), eval_freq=-1, config=str(conf)
         ).setup_experiment()
         assert type(model) is ALGO_CLASSES[algo]
-        for key in changed & {"model_actions", "model_states", "target_value_max", "centre_penalty", "centre_smoothness"}:
+        for key in changed & MODEL_ATTRIBUTE_KEYS:
             assert getattr(model, key) == entry[key]
         if "noise_greedy_every" in changed:
             assert model.action_noise.greedy_every == entry["noise_greedy_every"]
