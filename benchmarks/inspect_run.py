@@ -5,14 +5,17 @@
 For each run directory of ``python -m sb3_bnaf.benchmark`` (its ``model.zip``), plays the greedy
 episode and prints: the return, the fraction of steps whose greedy action is within 1 % of the
 box's half-range of a bound, and how far the centre mu~ lies outside the box (in half-ranges; for
-NAF the centre is the greedy action and never leaves it; DDPG has no centre), and the greedy
+NAF the centre is the greedy action and never leaves it; DDPG, TD3 and SAC have no centre), and the greedy
 control's total variation sum_i |u_{i+1} - u_i| (how much it chatters; the benchmark's CSV has it too).
 With --trajectory EVERY it also prints every EVERY-th step of each greedy episode (t, x, u, mu~, V(s) and
 the return still to come) beside the optimal solution's state and control at that step.
-It also prints the critic's value of the initial state z, V(z) = max_u Q(z, u) (DDPG: Q(z, pi(z))),
+It also prints the critic's value of the initial state z, V(z) = max_u Q(z, u) (DDPG, TD3, SAC: Q(z, pi(z))),
 against the return the greedy policy actually gets from z. The network read is the online one
-(``policy.parts``); for a run with ``keep_best_greedy`` the last column is the kept copy's return (the
-one ``predict(deterministic=True)`` and the benchmark's CSV deploy), so the two can be compared. Every
+(``policy.parts``); for a run with ``keep_best_greedy`` the column "kept copy's return" is the return of the
+copy that ``predict(deterministic=True)`` and the benchmark's CSV deploy, so the two can be compared. The
+last two columns split the deployed policy's return (``predict(deterministic=True)``) into its running cost
+sum_k (q + u^T r u) dt and its terminal reward (return = terminal reward - control cost): where a gap to J*
+comes from, reaching the target badly or paying for a control at the bounds. Every
 reward of these problems is <= 0, so V(z) > 0 is over-optimism by construction; V(z) close to the
 return means a critic that is right about a policy that is not optimal.
 
@@ -31,15 +34,16 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import torch as th
-from stable_baselines3 import DDPG
+from stable_baselines3 import DDPG, SAC, TD3
 
 import sb3_bnaf  # noqa: F401  (registers the environments)
-from sb3_bnaf.common.evaluation import total_variation
+from sb3_bnaf.common.evaluation import greedy_episode, return_parts, total_variation
 from sb3_bnaf.optimal import solve
 from sb3_bnaf.zoo import ALGO_CLASSES
 
 SATURATION_TOLERANCE = 0.01  # of the half-range
-MODEL_CLASSES: dict[str, type] = {**ALGO_CLASSES, "ddpg": DDPG}
+PEER_CLASSES: dict[str, type] = {"ddpg": DDPG, "td3": TD3, "sac": SAC}
+MODEL_CLASSES: dict[str, type] = {**ALGO_CLASSES, **PEER_CLASSES}
 
 
 def saturated(actions: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
@@ -49,13 +53,14 @@ def saturated(actions: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndar
 
 
 def greedy_step(model: Any, obs: np.ndarray) -> tuple[np.ndarray, float, np.ndarray | None]:
-    """The greedy action, the critic's value of ``obs`` and (NAF family) the centre mu~."""
+    """The greedy action, the critic's value of ``obs`` (DDPG, TD3, SAC: Q(obs, pi(obs))) and (NAF family) the centre mu~."""
     obs_tensor = th.as_tensor(obs[None], dtype=th.float32)
-    if isinstance(model, DDPG):
+    if isinstance(model, tuple(PEER_CLASSES.values())):  # an actor and its first critic (SAC: its mean action)
+        action, _ = model.predict(obs, deterministic=True)
+        scaled_action = th.as_tensor(model.policy.scale_action(action)[None], dtype=th.float32)
         with th.no_grad():
-            scaled_action = model.actor(obs_tensor)
             value = float(model.critic(obs_tensor, scaled_action)[0][0, 0])
-        return model.policy.unscale_action(scaled_action[0].numpy()), value, None
+        return action, value, None
     parts = model.policy.parts(obs_tensor)
     return parts.greedy[0].detach().numpy(), float(parts.value[0].detach()), parts.centre[0].detach().numpy()
 
@@ -89,6 +94,9 @@ def inspect(run_dir: Path, steps: list[dict[str, Any]] | None = None) -> dict[st
             steps[-1]["reward"] = float(reward)
         total += float(reward)
         done = terminated or truncated
+    # The deployed policy (predict(deterministic=True): the kept copy where there is one), its return split.
+    _, deployed_controls = greedy_episode(model, row["env"])
+    deployed_running_cost, deployed_terminal_reward = return_parts(row["env"], deployed_controls)
     return dict(
         episode=row["episode"],
         greedy_return=total,
@@ -98,15 +106,18 @@ def inspect(run_dir: Path, steps: list[dict[str, Any]] | None = None) -> dict[st
         centre_max_half_ranges=float(np.max(outside)),
         centre_median_half_ranges=float(np.median(outside)),
         kept_return=float(model.policy.best_greedy_return) if getattr(model.policy, "q_net_best", None) else np.nan,
+        deployed_running_cost=deployed_running_cost,
+        deployed_terminal_reward=deployed_terminal_reward,
     )
 
 
-def optimal_saturation(env_id: str, solution: Any = None) -> tuple[float, float, float]:
-    """J* as found by ``solve`` now (or ``solution``), the fraction of its steps whose control is at a bound, and its TV."""
+def optimal_saturation(env_id: str, solution: Any = None) -> tuple[float, float, float, tuple[float, float]]:
+    """J* as found by ``solve`` now (or ``solution``), the fraction of its steps whose control is at a bound, its TV,
+    and its return's parts (the running cost and the terminal reward)."""
     solution = solve(env_id) if solution is None else solution
     space = gym.make(env_id).action_space
     fraction = float(np.mean(saturated(solution.controls, space.low, space.high)))
-    return solution.value, fraction, total_variation(solution.controls)
+    return solution.value, fraction, total_variation(solution.controls), return_parts(env_id, solution.controls)
 
 
 def main() -> None:
@@ -128,16 +139,19 @@ def main() -> None:
     env_ids = {run: checkpoint_row(run)["env"] for run in args.runs}
     print(
         "| run | episode | greedy return | V(z) | steps saturated | total variation | max abs(mu~ - c)/s "
-        "| median abs(mu~ - c)/s | kept copy's return |"
+        "| median abs(mu~ - c)/s | kept copy's return | deployed: control cost | deployed: terminal reward |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     trajectories: list[tuple[str, list[dict[str, Any]], Any]] = []
     for env_id in dict.fromkeys(env_ids.values()):
         solution = None
         if not args.no_optimal:
             solution = solve(env_id)
-            value, fraction, variation = optimal_saturation(env_id, solution)
-            print(f"| optimal {env_id} | - | {value:.4f} | - | {fraction:.0%} | {variation:.3f} | - | - | - |")
+            value, fraction, variation, (running_cost, terminal_reward) = optimal_saturation(env_id, solution)
+            print(
+                f"| optimal {env_id} | - | {value:.4f} | - | {fraction:.0%} | {variation:.3f} | - | - | - "
+                f"| {running_cost:.4f} | {terminal_reward:.4f} |"
+            )
         for run_dir in (run for run in args.runs if env_ids[run] == env_id):
             steps: list[dict[str, Any]] = []
             r = inspect(run_dir, steps)
@@ -151,6 +165,8 @@ def main() -> None:
                 f"{r['total_variation']:.3f}",
                 *("-" if np.isnan(r[key]) else f"{r[key]:.2f}" for key in CENTRE_KEYS),
                 "-" if np.isnan(r["kept_return"]) else f"{r['kept_return']:.4f}",
+                f"{r['deployed_running_cost']:.4f}",
+                f"{r['deployed_terminal_reward']:.4f}",
             ]
             print("| " + " | ".join(cells) + " |", flush=True)
     if args.trajectory > 0:

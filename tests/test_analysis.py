@@ -136,3 +136,34 @@ def test_greedy_episode_returns_the_controls_it_played_and_their_return():
     assert controls.shape == (i, 1) and np.all(controls[::2] == 1.5) and np.all(controls[1::2] == -1.5)
     assert value == pytest.approx(expected, abs=1e-12)
     assert greedy_return(Alternating(), "sb3_bnaf/Pendulum-v0") == value
+
+
+@pytest.mark.parametrize("env_id", ["sb3_bnaf/Pendulum-v0", "sb3_bnaf/TargetProblem-v0"])
+def test_return_parts_split_the_return_into_the_control_cost_and_the_terminal_reward(env_id):
+    import gymnasium as gym
+
+    import sb3_bnaf  # noqa: F401  (registers the environments)
+    from sb3_bnaf.common.evaluation import return_parts
+
+    env = gym.make(env_id)
+    problem, dt = env.unwrapped.problem, env.unwrapped.dt_k
+    rng = np.random.default_rng(0)
+    space = env.action_space
+    controls = rng.uniform(space.low, space.high, size=(env.unwrapped.num_steps, space.shape[0])).astype(np.float32)
+    running_cost, terminal_reward = return_parts(env_id, controls)
+    # Independently: these problems have no state cost, so the running cost is sum_k u_k^T r u_k dt, and the
+    # terminal reward is sigma of the state the environment ends in.
+    r = np.atleast_2d(np.asarray(problem.control_cost, dtype=np.float64))
+    u = controls.astype(np.float64)
+    assert running_cost == pytest.approx(float(np.einsum("ki,ij,kj->", u, r, u)) * dt, rel=1e-9)
+    env.reset()
+    total = 0.0
+    for control in controls:
+        obs, reward, *_ = env.step(control)
+        total += reward
+    assert terminal_reward == pytest.approx(float(problem.sigma(tuple(obs[1:].astype(np.float64)))), abs=1e-5)
+    assert terminal_reward - running_cost == pytest.approx(total, abs=1e-9)
+    with pytest.raises(ValueError, match="too few to end the episode"):
+        return_parts(env_id, controls[:-1])
+    with pytest.raises(ValueError, match="the episode ended after"):
+        return_parts(env_id, np.concatenate([controls, controls[:1]]))

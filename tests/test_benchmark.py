@@ -85,6 +85,9 @@ def test_runs_resume_and_report(tmp_path):
         # The CSV's total variation is that of the greedy controls inspect_run plays (its own rollout).
         assert inspected["total_variation"] == pytest.approx(last["total_variation"], abs=1e-5)
         assert 0.0 <= inspected["saturated_fraction"] <= 1.0
+        # The deployed return's split (no kept copy here: the deployed policy is the greedy one) adds up to it.
+        deployed = inspected["deployed_terminal_reward"] - inspected["deployed_running_cost"]
+        assert inspected["deployed_running_cost"] > 0 and deployed == pytest.approx(inspected["greedy_return"], abs=1e-6)
     text = report(csv_path, tmp_path / "docs")
     assert "| sb3_bnaf/Pendulum-v0 |" in text and "rb_bnaf" in text and "ddpg" in text
     assert (tmp_path / "docs" / "Pendulum-v0.png").stat().st_size > 10_000

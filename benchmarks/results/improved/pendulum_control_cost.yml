@@ -1,0 +1,31 @@
+# The pendulum preset's control cost (issue #17, 2026-12-21 eighth session). The held-out runs of the pendulum
+# preset (GB-BNAF, keep_best_greedy + noise_greedy_every 5; hyperparams/improved/gb_bnaf.yml) deploy controls at a
+# bound of U on 82-94 % of the steps. benchmarks/inspect_run.py splits their returns
+# (benchmarks/results/improved/return_parts_heldout.md): a control cost of 0.179-0.193 and a terminal reward of
+# -0.009 to -0.071, where the optimal control costs 0.032 and ends at -0.0000. The swing-up is reached; the gap is
+# paid in the running cost, and the cost alone exceeds the target gap 0.10. GB-BNAF's greedy action is
+# clip(1/2 r^-1 g^T grad_x V) = clip(150 dV/dx2) on this problem (r = 0.01, g = (0, 3)), so an interior control
+# needs |dV/dx2| < 0.013 along the trajectory, i.e. a value gradient accurate to a few thousandths.
+# Candidates, each on top of the preset, each aimed at an accurate grad_x V (OPTIONS.md):
+#   hjb0.1:  --hyperparams hjb_weight:0.1   (the HJB residual; at weight 1.0 on the authors' settings it failed:
+#            -2.17 on seed 0)
+#   ma1:     --hyperparams model_actions:1  (Bellman targets of unplayed actions: next states spread along g)
+#   ma1_ms128: --hyperparams model_actions:1 model_states:128 (and V fitted on drawn states of the batch's box)
+#   hjb0.01: --hyperparams hjb_weight:0.01  (only if the cores are free)
+# Screen: seeds 0 and 1, 1000 episodes, one core and one CSV per seed (pc_<name>_seed<N>.csv; pc_<name>.csv is the
+# concatenation):
+#   python -m sb3_bnaf.benchmark --workers 1 --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds 0 \
+#       --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams hjb_weight:0.1 \
+#       --csv benchmarks/results/improved/pc_hjb0.1_seed0.csv --runs-dir benchmarks/runs/improved/pc_hjb0.1_seed0
+# The rule, written before any of these runs started. The preset on seeds 0-1: -0.228, -0.220 (mean -0.224); on
+# seeds 0-4 IQM -0.223.
+# * Screen: a candidate goes on to seeds 2-4 if its mean final greedy return (episode 1000, the deployed copy) over
+#   seeds 0-1 is above -0.224; of several that pass, the highest mean.
+# * Choice (seeds 0-4): it becomes the pendulum preset if its IQM over seeds 0-4 is above -0.223. Then seeds 5-9,
+#   once.
+# Report:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_control_cost.yml \
+#       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/control_cost/CONTROL_COST.md
+select_pendulum:
+  csv: select_pendulum.csv
+  settings: "the preset: noise_greedy_every: 5, policy_kwargs keep_best_greedy=True"
