@@ -12,6 +12,11 @@
 #   ma1:     --hyperparams model_actions:1  (Bellman targets of unplayed actions: next states spread along g)
 #   ma1_ms128: --hyperparams model_actions:1 model_states:128 (and V fitted on drawn states of the batch's box)
 #   hjb0.01: --hyperparams hjb_weight:0.01  (only if the cores are free)
+# Added after hjb0.1's screen (-0.192, -0.207: it passes; the kept copy of seed 0 has its centre at a median 2.3
+# half-ranges from U's centre where the preset's is at 5.7, and a control cost of 0.167 against 0.195), before they
+# ran, the same rule: the larger weights
+#   hjb0.3:  --hyperparams hjb_weight:0.3
+#   hjb1.0:  --hyperparams hjb_weight:1.0
 # Screen: seeds 0 and 1, 1000 episodes, one core and one CSV per seed (pc_<name>_seed<N>.csv; pc_<name>.csv is the
 # concatenation):
 #   python -m sb3_bnaf.benchmark --workers 1 --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds 0 \
