@@ -13,7 +13,8 @@ It also prints the critic's value of the initial state z, V(z) = max_u Q(z, u) (
 against the return the greedy policy actually gets from z. The network read is the online one
 (``policy.parts``); for a run with ``keep_best_greedy`` the column "kept copy's return" is the return of the
 copy that ``predict(deterministic=True)`` and the benchmark's CSV deploy, so the two can be compared. The
-last two columns split the deployed policy's return (``predict(deterministic=True)``) into its running cost
+last three columns are the deployed policy's (``predict(deterministic=True)``): the fraction of its steps at a
+bound, and its return split into its running cost
 sum_k (q + u^T r u) dt and its terminal reward (return = terminal reward - control cost): where a gap to J*
 comes from, reaching the target badly or paying for a control at the bounds. Every
 reward of these problems is <= 0, so V(z) > 0 is over-optimism by construction; V(z) close to the
@@ -106,6 +107,7 @@ def inspect(run_dir: Path, steps: list[dict[str, Any]] | None = None) -> dict[st
         centre_max_half_ranges=float(np.max(outside)),
         centre_median_half_ranges=float(np.median(outside)),
         kept_return=float(model.policy.best_greedy_return) if getattr(model.policy, "q_net_best", None) else np.nan,
+        deployed_saturated_fraction=float(np.mean(saturated(deployed_controls, low, high))),
         deployed_running_cost=deployed_running_cost,
         deployed_terminal_reward=deployed_terminal_reward,
     )
@@ -139,9 +141,10 @@ def main() -> None:
     env_ids = {run: checkpoint_row(run)["env"] for run in args.runs}
     print(
         "| run | episode | greedy return | V(z) | steps saturated | total variation | max abs(mu~ - c)/s "
-        "| median abs(mu~ - c)/s | kept copy's return | deployed: control cost | deployed: terminal reward |"
+        "| median abs(mu~ - c)/s | kept copy's return | deployed: steps saturated | deployed: control cost "
+        "| deployed: terminal reward |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     trajectories: list[tuple[str, list[dict[str, Any]], Any]] = []
     for env_id in dict.fromkeys(env_ids.values()):
         solution = None
@@ -149,7 +152,7 @@ def main() -> None:
             solution = solve(env_id)
             value, fraction, variation, (running_cost, terminal_reward) = optimal_saturation(env_id, solution)
             print(
-                f"| optimal {env_id} | - | {value:.4f} | - | {fraction:.0%} | {variation:.3f} | - | - | - "
+                f"| optimal {env_id} | - | {value:.4f} | - | {fraction:.0%} | {variation:.3f} | - | - | - | {fraction:.0%} "
                 f"| {running_cost:.4f} | {terminal_reward:.4f} |"
             )
         for run_dir in (run for run in args.runs if env_ids[run] == env_id):
@@ -165,6 +168,7 @@ def main() -> None:
                 f"{r['total_variation']:.3f}",
                 *("-" if np.isnan(r[key]) else f"{r[key]:.2f}" for key in CENTRE_KEYS),
                 "-" if np.isnan(r["kept_return"]) else f"{r['kept_return']:.4f}",
+                f"{r['deployed_saturated_fraction']:.0%}",
                 f"{r['deployed_running_cost']:.4f}",
                 f"{r['deployed_terminal_reward']:.4f}",
             ]

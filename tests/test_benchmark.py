@@ -84,7 +84,7 @@ def test_runs_resume_and_report(tmp_path):
         assert inspected["greedy_return"] == pytest.approx(last["greedy_return"], abs=1e-6)
         # The CSV's total variation is that of the greedy controls inspect_run plays (its own rollout).
         assert inspected["total_variation"] == pytest.approx(last["total_variation"], abs=1e-5)
-        assert 0.0 <= inspected["saturated_fraction"] <= 1.0
+        assert 0.0 <= inspected["saturated_fraction"] <= 1.0 and 0.0 <= inspected["deployed_saturated_fraction"] <= 1.0
         # The deployed return's split (no kept copy here: the deployed policy is the greedy one) adds up to it.
         deployed = inspected["deployed_terminal_reward"] - inspected["deployed_running_cost"]
         assert inspected["deployed_running_cost"] > 0 and deployed == pytest.approx(inspected["greedy_return"], abs=1e-6)

@@ -1,6 +1,6 @@
 # The pendulum preset's control cost (issue #17, 2026-12-21 eighth session). The held-out runs of the pendulum
 # preset (GB-BNAF, keep_best_greedy + noise_greedy_every 5; hyperparams/improved/gb_bnaf.yml) deploy controls at a
-# bound of U on 82-94 % of the steps. benchmarks/inspect_run.py splits their returns
+# bound of U on 82-90 % of the steps (82-94 % first written here was the online networks'). benchmarks/inspect_run.py splits their returns
 # (benchmarks/results/improved/return_parts_heldout.md): a control cost of 0.179-0.193 and a terminal reward of
 # -0.009 to -0.071, where the optimal control costs 0.032 and ends at -0.0000. The swing-up is reached; the gap is
 # paid in the running cost, and the cost alone exceeds the target gap 0.10. GB-BNAF's greedy action is
