@@ -1,0 +1,30 @@
+# Van der Pol: Bellman targets of unplayed actions under the selection (issue #17, 2026-12-21 eighth session).
+# The third preset (BNAF, keep_best_greedy + noise_greedy_every 5 + centre_smoothness 0.01; hyperparams/improved/
+# bnaf.yml) misses the target gap 0.05 held out (median -0.163) by under-controlling: its deployed controls cost
+# 0.004-0.023 (the optimal control 0.019) and end at terminal rewards of -0.076 to -0.747 (the optimal -0.015)
+# (benchmarks/results/improved/return_parts_heldout.md). That is the mechanism model_actions targets (OPTIONS.md:
+# late in training the replayed actions at the greedy trajectory's states differ by thousandths, so the targets
+# there do not shape Q in u). model_actions alone on the authors' settings had the best best-evaluated returns of
+# the screen (median -0.079 on seeds 0-4, gap 0.045) and a pinned seed (-3.334); the selection (keep_best_greedy)
+# is what keeps a run's best played policy, and the two were never run together.
+# Candidates, on top of the preset file (model-based, as model_actions is):
+#   csm_ma1: --conf-file hyperparams/improved/bnaf.yml --hyperparams model_actions:1
+#   ma1:     --conf-file hyperparams/improved/bnaf.yml --hyperparams model_actions:1 centre_smoothness:0.0
+#            (the second preset with model_actions)
+# Screen: seeds 0 and 1, 1000 episodes, one core and one CSV per seed (vma_<name>_seed<N>.csv; vma_<name>.csv is
+# their concatenation), --torch-compile:
+#   python -m sb3_bnaf.benchmark --workers 1 --algos bnaf --envs sb3_bnaf/VanDerPol-v0 --seeds 0 --torch-compile \
+#       --conf-file hyperparams/improved/bnaf.yml --hyperparams model_actions:1 \
+#       --csv benchmarks/results/improved/vma_csm_ma1_seed0.csv --runs-dir benchmarks/runs/improved/vma_csm_ma1_seed0
+# The rule, written before any of these runs started. The preset on seeds 0-1: -0.0716, -0.1373 (mean -0.104),
+# TV 1.063, 1.352; on seeds 0-4 IQM -0.092, median TV 1.35 (3x the optimal control's 0.513 is 1.54).
+# * Screen: a candidate goes on to seeds 2-4 if its mean final greedy return (episode 1000, the deployed copy) over
+#   seeds 0-1 is above -0.104; of two that pass, the higher mean.
+# * Choice (seeds 0-4): it becomes the Van der Pol preset if its IQM over seeds 0-4 is above -0.092 and its median
+#   TV is at most 1.54 (the chattering target the preset meets held out is not given up). Then seeds 5-9, once.
+# Report:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/vdp_model_actions.yml \
+#       --seeds 0,1 --only bnaf:sb3_bnaf/VanDerPol-v0 --out docs/benchmark/screening/vdp_model_actions/VDP_MODEL_ACTIONS.md
+csmooth:
+  csv: seeds0-4_csmooth0.01.csv
+  settings: "the preset: hyperparams/improved/bnaf.yml (keep_best_greedy, noise_greedy_every 5, centre_smoothness 0.01)"
