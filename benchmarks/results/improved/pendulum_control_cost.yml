@@ -28,9 +28,26 @@
 #   seeds 0-1 is above -0.224; of several that pass, the highest mean.
 # * Choice (seeds 0-4): it becomes the pendulum preset if its IQM over seeds 0-4 is above -0.223. Then seeds 5-9,
 #   once.
+# Screen result (episode 1000, the deployed copy; TV in brackets): hjb0.1 -0.192 (75.0), -0.207 (95.4), mean -0.200:
+# passes; ma1 -0.202 (92.1), -0.210 (56.2), mean -0.206: passes; ma1_ms128 -0.202 (80.4), -0.246 (74.9), mean -0.224:
+# fails (-0.22405); hjb0.3 -1.428 (36.5) on seed 0 fails the rule whatever seed 1 gives (the mean is at most -0.714),
+# so seed 1 was stopped at episode 20 and hjb1.0 was not run (the larger weight; at 1.0 on the authors' settings
+# it failed too). hjb0.1 has the higher mean of the two that pass: seeds 2-4 next (pc_hjb0.1_seed<N>.csv).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_control_cost.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/control_cost/CONTROL_COST.md
 select_pendulum:
   csv: select_pendulum.csv
   settings: "the preset: noise_greedy_every: 5, policy_kwargs keep_best_greedy=True"
+hjb0.1:
+  csv: pc_hjb0.1.csv
+  settings: "the preset with hjb_weight: 0.1"
+ma1:
+  csv: pc_ma1.csv
+  settings: "the preset with model_actions: 1"
+ma1_ms128:
+  csv: pc_ma1_ms128.csv
+  settings: "the preset with model_actions: 1, model_states: 128"
+hjb0.3:
+  csv: pc_hjb0.3.csv
+  settings: "the preset with hjb_weight: 0.3 (seed 0 only)"
