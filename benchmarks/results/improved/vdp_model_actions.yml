@@ -22,9 +22,15 @@
 #   seeds 0-1 is above -0.104; of two that pass, the higher mean.
 # * Choice (seeds 0-4): it becomes the Van der Pol preset if its IQM over seeds 0-4 is above -0.092 and its median
 #   TV is at most 1.54 (the chattering target the preset meets held out is not given up). Then seeds 5-9, once.
+# Screen result, csm_ma1 (episode 1000, the deployed copy): -0.0421 (TV 1.307), -0.0473 (TV 1.214), mean -0.045: it
+# passes. Its deployed controls cost 0.025 and 0.028 and end at -0.018 and -0.019 (the optimal control: 0.019 and
+# -0.015; benchmarks/inspect_run.py). The online networks at episode 1000: -0.094 and -0.184.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/vdp_model_actions.yml \
 #       --seeds 0,1 --only bnaf:sb3_bnaf/VanDerPol-v0 --out docs/benchmark/screening/vdp_model_actions/VDP_MODEL_ACTIONS.md
 csmooth:
   csv: seeds0-4_csmooth0.01.csv
   settings: "the preset: hyperparams/improved/bnaf.yml (keep_best_greedy, noise_greedy_every 5, centre_smoothness 0.01)"
+csm_ma1:
+  csv: vma_csm_ma1.csv
+  settings: "the preset with model_actions: 1"
