@@ -25,6 +25,10 @@
 # Screen result, csm_ma1 (episode 1000, the deployed copy): -0.0421 (TV 1.307), -0.0473 (TV 1.214), mean -0.045: it
 # passes. Its deployed controls cost 0.025 and 0.028 and end at -0.018 and -0.019 (the optimal control: 0.019 and
 # -0.015; benchmarks/inspect_run.py). The online networks at episode 1000: -0.094 and -0.184.
+# ma1 (without centre_smoothness): -0.1168 (TV 2.43), -0.2937 (TV 1.48), mean -0.205: it fails. So csm_ma1 goes
+# on to seeds 2-4 (vma_csm_ma1_seed<N>.csv). Its seeds 5-9 (heldout_vdp_ma1_seed<N>.csv, the commands of
+# heldout.yml) are queued behind seed 4 and start when a core frees, to fit the session; they are read only after
+# the choice on seeds 0-4 is made.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/vdp_model_actions.yml \
 #       --seeds 0,1 --only bnaf:sb3_bnaf/VanDerPol-v0 --out docs/benchmark/screening/vdp_model_actions/VDP_MODEL_ACTIONS.md
@@ -34,3 +38,6 @@ csmooth:
 csm_ma1:
   csv: vma_csm_ma1.csv
   settings: "the preset with model_actions: 1"
+ma1:
+  csv: vma_ma1.csv
+  settings: "the preset with model_actions: 1 and centre_smoothness: 0.0 (the second preset with model_actions)"
