@@ -17,6 +17,11 @@
 # penalty 0.01 on the centre's step between consecutive states (centre_smoothness, against the chattering).
 # Seeds 0-4: -0.072, -0.137, -0.067, -0.065, -0.158, IQM -0.092; the greedy control's TV median 1.35 (before
 # 2.15; the optimal control's 0.513).
+# Fourth choice (benchmarks/results/improved/vdp_model_actions.yml, its rule fixed before the runs): with it,
+# Bellman targets of one unplayed action per replayed state, drawn from U and stepped by the problem's model
+# (model_actions: 1; model-based: it reads f, g, q, r, sigma and the integrator, more than RB/GB-BNAF do).
+# Seeds 0-4: -0.042, -0.047, -0.057, -0.793 (stuck on a constant control), -0.163, IQM -0.089 (the third
+# choice's -0.092), median TV 1.21. `--hyperparams model_actions:0` gives the third choice back.
 sb3_bnaf/VanDerPol-v0:
   n_timesteps: 110000
   policy: 'MlpPolicy'
@@ -33,3 +38,4 @@ sb3_bnaf/VanDerPol-v0:
   policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
   noise_greedy_every: 5
   centre_smoothness: 0.01
+  model_actions: 1

@@ -29,6 +29,10 @@
 # on to seeds 2-4 (vma_csm_ma1_seed<N>.csv). Its seeds 5-9 (heldout_vdp_ma1_seed<N>.csv, the commands of
 # heldout.yml) are queued behind seed 4 and start when a core frees, to fit the session; they are read only after
 # the choice on seeds 0-4 is made.
+# The choice (seeds 0-4, episode 1000): csm_ma1 -0.0421, -0.0473, -0.0567, -0.7929 (seed 3: the online network
+# stuck on a nearly constant control, TV 0.003, no quiet episode better than -0.793), -0.1625; IQM -0.0888 (the
+# preset's -0.092), median -0.0567 (gap 0.023); TV 1.307, 1.214, 1.117, 0.003, 2.354, median 1.21 (at most 1.54).
+# Both parts of the rule hold: model_actions: 1 joins the Van der Pol preset (hyperparams/improved/bnaf.yml).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/vdp_model_actions.yml \
 #       --seeds 0,1 --only bnaf:sb3_bnaf/VanDerPol-v0 --out docs/benchmark/screening/vdp_model_actions/VDP_MODEL_ACTIONS.md
