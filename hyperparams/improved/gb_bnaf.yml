@@ -10,6 +10,11 @@
 # The target gap (0.10) is not reached (median -0.220, gap 0.19), and the deployed controls chatter (total
 # variation 44-76, the optimal control's 11.9). Held out (seeds 5-9): -0.264, -0.194, -0.210, -0.225, -0.227,
 # median -0.225 (gap 0.193).
+# Second choice (benchmarks/results/improved/pendulum_control_cost.yml, its rule fixed before the runs): with it,
+# the HJB residual of the problem's own f, g, q, r beside the Bellman loss at weight 0.1 (hjb_weight; it reads the
+# model, as GB-BNAF's r and g already are). Seeds 0-4: -0.192, -0.207, -0.208, -0.254, -0.207, IQM -0.207 (the
+# first choice's -0.223); the controls still chatter (TV 62-95). `--hyperparams hjb_weight:0.0` gives the first
+# choice back.
 sb3_bnaf/Pendulum-v0:
   n_timesteps: 50000
   policy: 'MlpPolicy'
@@ -25,3 +30,4 @@ sb3_bnaf/Pendulum-v0:
   noise_decay_episodes: 1000
   policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
   noise_greedy_every: 5
+  hjb_weight: 0.1

@@ -33,6 +33,10 @@
 # fails (-0.22405); hjb0.3 -1.428 (36.5) on seed 0 fails the rule whatever seed 1 gives (the mean is at most -0.714),
 # so seed 1 was stopped at episode 20 and hjb1.0 was not run (the larger weight; at 1.0 on the authors' settings
 # it failed too). hjb0.1 has the higher mean of the two that pass: seeds 2-4 next (pc_hjb0.1_seed<N>.csv).
+# The choice (seeds 0-4, episode 1000): hjb0.1 -0.192, -0.207, -0.208, -0.254, -0.207, IQM -0.207 (the preset's
+# -0.223): hjb_weight: 0.1 joins the pendulum preset (hyperparams/improved/gb_bnaf.yml). Seed 4's kept copy was
+# already at -0.207 by episode 700 (a kept copy's return never falls), which decided the rule; seeds 5-9
+# (heldout_pendulum_hjb_seed<N>.csv, heldout.yml's commands) were queued then.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_control_cost.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/control_cost/CONTROL_COST.md
