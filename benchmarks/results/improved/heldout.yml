@@ -35,6 +35,14 @@
 #   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
 #       (no --torch-compile: GB-BNAF trains eager)                                    (heldout_select_pendulum)
 #   --algos ddpg|td3|sac --envs sb3_bnaf/Pendulum-v0                                  (heldout_pendulum_<algo>)
+# The fourth Van der Pol choice (vdp_model_actions.yml: model_actions 1 on the third preset) and the pendulum's
+# second (pendulum_control_cost.yml: hjb_weight 0.1 on its preset), run once after their choices, one seed per
+# core and CSV (heldout_vdp_ma1_seed<N>.csv, heldout_pendulum_hjb_seed<N>.csv, each pair's concatenated):
+#   --algos bnaf --envs sb3_bnaf/VanDerPol-v0 --seeds N --conf-file hyperparams/improved/bnaf.yml --torch-compile
+#       (they ran as --hyperparams model_actions:1 on the third preset's file, which is the same entry) (heldout_vdp_ma1)
+#   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
+#       (they ran as --hyperparams hjb_weight:0.1 on the first preset's file, the same entry) (heldout_pendulum_hjb)
+# They are the presets now (`preset: true`); the earlier choices stay as the record.
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
@@ -69,8 +77,7 @@ select_vdp:
   settings: "the second Van der Pol preset (noise_greedy_every: 5, keep_best_greedy=True)"
 csmooth_vdp:
   csv: heldout_csmooth.csv
-  settings: "hyperparams/improved/bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True, centre_smoothness: 0.01)"
-  preset: true
+  settings: "the third Van der Pol preset (noise_greedy_every: 5, keep_best_greedy=True, centre_smoothness: 0.01)"
 select_dubins:
   csv: heldout_select_dubins.csv
   settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5, keep_best_greedy=True)"
@@ -96,11 +103,18 @@ target_sac:
   settings: "SB3's SAC, its own entropy tuning (hyperparams/sac.yml)"
 select_pendulum:
   csv: heldout_select_pendulum.csv
-  settings: "hyperparams/improved/gb_bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True)"
-  preset: true
+  settings: "the first pendulum preset (noise_greedy_every: 5, keep_best_greedy=True)"
 pendulum_ddpg:
   csv: heldout_pendulum_ddpg.csv
   settings: "the Zoo's DDPG (hyperparams/ddpg.yml)"
 pendulum_td3:
   csv: heldout_pendulum_td3.csv
   settings: "SB3's TD3, DDPG's settings and noise (hyperparams/td3.yml)"
+vdp_ma1:
+  csv: heldout_vdp_ma1.csv
+  settings: "hyperparams/improved/bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True, centre_smoothness: 0.01, model_actions: 1)"
+  preset: true
+pendulum_hjb:
+  csv: heldout_pendulum_hjb.csv
+  settings: "hyperparams/improved/gb_bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1)"
+  preset: true
