@@ -18,6 +18,8 @@
 #   is above -1.501.
 # * Choice (seeds 0-4): it becomes the target problem's preset if its IQM over seeds 0-4 is above -1.531. Then
 #   seeds 5-9, once.
+# Not run in the session that registered it (2026-12-21 eighth): its two seeds were queued behind the held-out
+# runs of the Van der Pol and pendulum choices, and the session ended before a core was free for them.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/target_model_actions.yml \
 #       --seeds 0,1 --only naf:sb3_bnaf/TargetProblem-v0 --out docs/benchmark/screening/target_model_actions/TARGET_MODEL_ACTIONS.md
