@@ -21,7 +21,9 @@
 # Bellman targets of one unplayed action per replayed state, drawn from U and stepped by the problem's model
 # (model_actions: 1; model-based: it reads f, g, q, r, sigma and the integrator, more than RB/GB-BNAF do).
 # Seeds 0-4: -0.042, -0.047, -0.057, -0.793 (stuck on a constant control), -0.163, IQM -0.089 (the third
-# choice's -0.092), median TV 1.21. `--hyperparams model_actions:0` gives the third choice back.
+# choice's -0.092), median TV 1.21. `--hyperparams model_actions:0` gives the third choice back. Held out (seeds
+# 5-9): -2.401, -0.083, -0.049, -0.837, -0.062, median -0.0830 (gap 0.0495, the target 0.05), IQM -0.327: two of
+# the five seeds stuck (docs/benchmark/IMPROVED.md).
 sb3_bnaf/VanDerPol-v0:
   n_timesteps: 110000
   policy: 'MlpPolicy'

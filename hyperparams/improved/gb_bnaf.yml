@@ -14,7 +14,8 @@
 # the HJB residual of the problem's own f, g, q, r beside the Bellman loss at weight 0.1 (hjb_weight; it reads the
 # model, as GB-BNAF's r and g already are). Seeds 0-4: -0.192, -0.207, -0.208, -0.254, -0.207, IQM -0.207 (the
 # first choice's -0.223); the controls still chatter (TV 62-95). `--hyperparams hjb_weight:0.0` gives the first
-# choice back.
+# choice back. Held out (seeds 5-9): -0.228, -0.197, -0.229, -0.234, -0.203, median -0.228 (gap 0.196; the first
+# choice -0.225 on the same seeds): it did not hold up.
 sb3_bnaf/Pendulum-v0:
   n_timesteps: 50000
   policy: 'MlpPolicy'
