@@ -18,8 +18,10 @@
 #   is above -1.501.
 # * Choice (seeds 0-4): it becomes the target problem's preset if its IQM over seeds 0-4 is above -1.531. Then
 #   seeds 5-9, once.
-# Not run in the session that registered it (2026-12-21 eighth): its two seeds were queued behind the held-out
-# runs of the Van der Pol and pendulum choices, and the session ended before a core was free for them.
+# Its two seeds were queued behind the held-out runs of the Van der Pol and pendulum choices and started at the end
+# of the session that registered it (2026-12-21 eighth); tma_ma1_seed<N>.csv hold what they reached (episode 540 at
+# the first commit: seed 0 -0.521, seed 1 -2.585; the preset's seeds 0-1 ended at -1.119, -1.883). A run stopped
+# by the session's end resumes from its checkpoint with the same command.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/target_model_actions.yml \
 #       --seeds 0,1 --only naf:sb3_bnaf/TargetProblem-v0 --out docs/benchmark/screening/target_model_actions/TARGET_MODEL_ACTIONS.md
