@@ -18,13 +18,16 @@
 #   is above -1.501.
 # * Choice (seeds 0-4): it becomes the target problem's preset if its IQM over seeds 0-4 is above -1.531. Then
 #   seeds 5-9, once.
-# Its two seeds were queued behind the held-out runs of the Van der Pol and pendulum choices and started at the end
-# of the session that registered it (2026-12-21 eighth); tma_ma1_seed<N>.csv hold what they reached (episode 540 at
-# the first commit: seed 0 -0.521, seed 1 -2.585; the preset's seeds 0-1 ended at -1.119, -1.883). A run stopped
-# by the session's end resumes from its checkpoint with the same command.
+# Its two seeds were queued behind the held-out runs of the Van der Pol and pendulum choices and ran at the end of
+# the session that registered it (2026-12-21 eighth). Screen result (episode 1000, the deployed copy): seed 0
+# -0.251 (TV 31.6), seed 1 -1.024 (TV 15.2), mean -0.637 against the preset's -1.501: it passes; seeds 2-4 next
+# (tma_ma1_seed<N>.csv), not run yet.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/target_model_actions.yml \
 #       --seeds 0,1 --only naf:sb3_bnaf/TargetProblem-v0 --out docs/benchmark/screening/target_model_actions/TARGET_MODEL_ACTIONS.md
 select_target:
   csv: select_target.csv
   settings: "the preset: noise_greedy_every: 5, policy_kwargs keep_best_greedy=True"
+ma1:
+  csv: tma_ma1.csv
+  settings: "the preset with model_actions: 1"
