@@ -167,3 +167,14 @@ def test_return_parts_split_the_return_into_the_control_cost_and_the_terminal_re
         return_parts(env_id, controls[:-1])
     with pytest.raises(ValueError, match="the episode ended after"):
         return_parts(env_id, np.concatenate([controls, controls[:1]]))
+
+
+def test_return_parts_count_a_diverged_episodes_penalty_as_its_terminal_reward():
+    from sb3_bnaf.common.evaluation import return_parts
+
+    # From this state the first step overflows (tests/test_env.py): the episode ends there with the penalty alone.
+    kwargs = dict(initial_state=[50.0, 50.0], divergence_penalty=250.0)
+    controls = np.ones((1, 1), dtype=np.float32)
+    assert return_parts("sb3_bnaf/VanDerPol-v0", controls, **kwargs) == (0.0, -250.0)
+    with pytest.raises(ValueError, match="the episode ended after 1"):
+        return_parts("sb3_bnaf/VanDerPol-v0", np.ones((2, 1), dtype=np.float32), **kwargs)
