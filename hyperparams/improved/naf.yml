@@ -31,6 +31,10 @@ sb3_bnaf/DubinsCar-v0:
 # runs: the IQM over seeds 0-4 above the authors' -4.050). Seeds 0-4 (episode 1000): -1.119, -1.883, -3.088,
 # -1.591, -0.339, IQM -1.531 (the authors' settings: -5.796, -3.274, -4.201, -1.382, -4.674). The target gap
 # (0.5) is still far: median -1.591, gap 1.59.
+# Since the second choice on this problem (benchmarks/results/improved/target_model_actions.yml, its rule fixed
+# before the runs: the IQM over seeds 0-4 above -1.531), with it Bellman targets of one unplayed action per
+# replayed state, stepped by the problem's model (model_actions: 1; model-based). Seeds 0-4: -0.251, -1.024,
+# -2.669, -2.035, -0.440, IQM -1.166, median -1.024. `--hyperparams model_actions:0` gives the first choice back.
 sb3_bnaf/TargetProblem-v0:
   n_timesteps: 100000
   policy: 'MlpPolicy'
@@ -46,3 +50,4 @@ sb3_bnaf/TargetProblem-v0:
   noise_decay_episodes: 1000
   policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
   noise_greedy_every: 5
+  model_actions: 1

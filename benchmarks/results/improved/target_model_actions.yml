@@ -21,10 +21,15 @@
 # Its two seeds were queued behind the held-out runs of the Van der Pol and pendulum choices and ran at the end of
 # the session that registered it (2026-12-21 eighth). Screen result (episode 1000, the deployed copy): seed 0
 # -0.251 (TV 31.6), seed 1 -1.024 (TV 15.2), mean -0.637 against the preset's -1.501: it passes; seeds 2-4 next
-# (tma_ma1_seed<N>.csv), not run yet.
+# (tma_ma1_seed<N>.csv), run in the ninth session (2026-12-21).
+# The choice (seeds 0-4, episode 1000, the deployed copy): -0.251, -1.024, -2.669 (TV 5.2), -2.035 (TV 8.8), -0.440
+# (TV 11.5); IQM -1.166 against the preset's -1.531, median -1.024: model_actions: 1 joins the target problem's
+# preset (hyperparams/improved/naf.yml). Seed 4's kept copy was at -0.440 by episode 680 (a kept copy's return
+# never falls; the rule passes for any seed 4 above -1.534), which decided the rule; seeds 5-9
+# (heldout_target_ma1_seed<N>.csv, heldout.yml's commands) were queued then.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/target_model_actions.yml \
-#       --seeds 0,1 --only naf:sb3_bnaf/TargetProblem-v0 --out docs/benchmark/screening/target_model_actions/TARGET_MODEL_ACTIONS.md
+#       --seeds 0,1,2,3,4 --only naf:sb3_bnaf/TargetProblem-v0 --out docs/benchmark/screening/target_model_actions/TARGET_MODEL_ACTIONS.md
 select_target:
   csv: select_target.csv
   settings: "the preset: noise_greedy_every: 5, policy_kwargs keep_best_greedy=True"
