@@ -29,6 +29,13 @@
 # * Choice (seeds 0-4): it becomes the pendulum preset (in its algorithm's hyperparams/improved/<algo>.yml, and
 #   heldout.yml's pendulum entry) if its IQM over seeds 0-4 is above -0.207, or if that IQM is at least -0.227 and
 #   its median TV <= 35.8. Then seeds 5-9, once.
+# Added after gb_csm's and rb_all's seed 0 (gb_csm -2.279: its kept copy from episode 100 on, no quiet episode
+# swung up after it; rb_all -1.704; both fail the screen whatever seed 1 gives, so their seed 1 was not run), before
+# they ran, the same rule: smaller weights for gb_csm. GB-BNAF's centre lies tens of half-ranges outside U where
+# it chatters (pendulum_control_cost.yml: a median of 5.7), so a step across zero costs lambda * O(100) against a
+# Bellman loss of O(1e-4); 0.01 outweighs the Bellman term, and these weights put the two within reach:
+#   gb_csm1e-4: as gb_csm with centre_smoothness:0.0001
+#   gb_csm1e-5: as gb_csm with centre_smoothness:0.00001
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_interior.yml \
 #       --seeds 0,1 --out docs/benchmark/screening/pendulum_interior/PENDULUM_INTERIOR.md
@@ -44,3 +51,9 @@ rb_all:
 bnaf_all:
   csv: pi_bnaf_all.csv
   settings: "BNAF (authors') with noise_greedy_every: 5, keep_best_greedy=True, centre_smoothness: 0.01, model_actions: 1"
+gb_csm1e-4:
+  csv: pi_gb_csm1e-4.csv
+  settings: "the preset with centre_smoothness: 0.0001, create_graph=True"
+gb_csm1e-5:
+  csv: pi_gb_csm1e-5.csv
+  settings: "the preset with centre_smoothness: 0.00001, create_graph=True"
