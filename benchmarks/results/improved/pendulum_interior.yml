@@ -32,8 +32,9 @@
 # Added after gb_csm's and rb_all's seed 0 (gb_csm -2.279: its kept copy from episode 100 on, no quiet episode
 # swung up after it; rb_all -1.704; both fail the screen whatever seed 1 gives, so their seed 1 was not run), before
 # they ran, the same rule: smaller weights for gb_csm. GB-BNAF's centre lies tens of half-ranges outside U where
-# it chatters (pendulum_control_cost.yml: a median of 5.7), so a step across zero costs lambda * O(100) against a
-# Bellman loss of O(1e-4); 0.01 outweighs the Bellman term, and these weights put the two within reach:
+# it chatters (pendulum_control_cost.yml: a median of 5.7), so a step across zero costs lambda * O(100), where a
+# step's reward is at most 0.004 in size (0.01 * 2^2 * 0.1) and the squared Bellman error smaller still: at 0.01
+# the term outweighs the Bellman loss (an estimate, not measured), and these weights bring the two closer:
 #   gb_csm1e-4: as gb_csm with centre_smoothness:0.0001
 #   gb_csm1e-5: as gb_csm with centre_smoothness:0.00001
 # Report:
