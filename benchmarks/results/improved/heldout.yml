@@ -43,6 +43,11 @@
 #   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
 #       (they ran as --hyperparams hjb_weight:0.1 on the first preset's file, the same entry) (heldout_pendulum_hjb)
 # They are the presets now (`preset: true`); the earlier choices stay as the record.
+# The target problem's second choice (target_model_actions.yml: model_actions 1 on its preset), run once after the
+# choice (2026-12-21 ninth session), one seed per core and CSV (heldout_target_ma1_seed<N>.csv, concatenated):
+#   --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds N --conf-file hyperparams/improved/naf.yml --torch-compile
+#       (they ran as --hyperparams model_actions:1 on the first preset's file, the same entry) (heldout_target_ma1)
+# It is the target problem's preset now (`preset: true`); select_target stays as the record.
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
@@ -87,8 +92,7 @@ td3:
   settings: "SB3's TD3, DDPG's settings and noise (hyperparams/td3.yml)"
 select_target:
   csv: heldout_select_target.csv
-  settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5, keep_best_greedy=True)"
-  preset: true
+  settings: "the target problem's first preset (noise_greedy_every: 5, keep_best_greedy=True)"
 vdp_sac:
   csv: heldout_vdp_sac.csv
   settings: "SB3's SAC, its own entropy tuning (hyperparams/sac.yml)"
@@ -117,4 +121,8 @@ vdp_ma1:
 pendulum_hjb:
   csv: heldout_pendulum_hjb.csv
   settings: "hyperparams/improved/gb_bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1)"
+  preset: true
+target_ma1:
+  csv: heldout_target_ma1.csv
+  settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5, keep_best_greedy=True, model_actions: 1)"
   preset: true
