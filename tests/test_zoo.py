@@ -935,7 +935,7 @@ OPTION_KEYS = {
 #: The option keys that the algorithm keeps as attributes of the same name.
 MODEL_ATTRIBUTE_KEYS = {"model_actions", "model_states", "target_value_max", "centre_penalty", "centre_smoothness"}
 #: The policy keywords a preset may change or add to the authors' policy_kwargs: the options beyond the paper.
-POLICY_OPTION_KEYS = {"keep_best_greedy", "n_value_networks", "average_tau", "scale_time"}
+POLICY_OPTION_KEYS = {"keep_best_greedy", "n_value_networks", "average_tau", "scale_time", "create_graph"}
 
 
 def test_the_improved_presets_are_there() -> None:

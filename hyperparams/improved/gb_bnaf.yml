@@ -16,6 +16,11 @@
 # first choice's -0.223); the controls still chatter (TV 62-95). `--hyperparams hjb_weight:0.0` gives the first
 # choice back. Held out (seeds 5-9): -0.228, -0.197, -0.229, -0.234, -0.203, median -0.228 (gap 0.196; the first
 # choice -0.225 on the same seeds): it did not hold up.
+# Third choice (benchmarks/results/improved/pendulum_interior.yml, its rule fixed before the runs): with it, the
+# centre's step between consecutive states penalised at weight 1e-4 (centre_smoothness; GB-BNAF's centre
+# 1/2 r^-1 g^T grad_x V reaches V's weights only with create_graph=True). Seeds 0-1: -0.173, -0.178 (the second
+# choice -0.192, -0.207); weight 0.01 failed (-2.279), 1e-5 did not pass (-0.207, -0.198). `--hyperparams
+# centre_smoothness:0.0 "policy_kwargs:dict(net_arch=[256,128],keep_best_greedy=True)"` gives the second back.
 sb3_bnaf/Pendulum-v0:
   n_timesteps: 50000
   policy: 'MlpPolicy'
@@ -29,6 +34,7 @@ sb3_bnaf/Pendulum-v0:
   noise_type: 'decaying-ornstein-uhlenbeck'
   noise_std: 0.3
   noise_decay_episodes: 1000
-  policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
+  policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True, create_graph=True)"
   noise_greedy_every: 5
   hjb_weight: 0.1
+  centre_smoothness: !!float 1e-4

@@ -37,6 +37,14 @@
 # the term outweighs the Bellman loss (an estimate, not measured), and these weights bring the two closer:
 #   gb_csm1e-4: as gb_csm with centre_smoothness:0.0001
 #   gb_csm1e-5: as gb_csm with centre_smoothness:0.00001
+# Screen result (episode 1000, the deployed copy; TV in brackets): gb_csm -2.279 (16.9) on seed 0, fails; rb_all
+# -1.704 (8.4) on seed 0, fails; bnaf_all -2.610 (3.8) on seed 0, fails (its seed 1 was not run); gb_csm1e-5
+# -0.207 (63.8), -0.198 (61.1), mean -0.2023: fails (within 0.02, but the TV is above 35.8); gb_csm1e-4 -0.173
+# (50.6), -0.178 (91.5), mean -0.1757: passes, the only one. Its seeds 2-4 (pi_gb_csm1e-4_seed<N>.csv) were queued
+# when its seed 1 ended, before bnaf_all's seed 0 and gb_csm1e-5's seed 1 had. When seeds 2 and 3 stood at -0.185
+# (episode 880) and -0.2035 (episode 420), the IQM over seeds 0-4 was at least -0.189 whatever seed 4 gives (a
+# kept copy's return never falls), so the choice was decided: centre_smoothness 1e-4 with create_graph joins the
+# pendulum preset (hyperparams/improved/gb_bnaf.yml), and seeds 5-9 (heldout_pendulum_csm_seed<N>.csv) were queued.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_interior.yml \
 #       --seeds 0,1 --out docs/benchmark/screening/pendulum_interior/PENDULUM_INTERIOR.md
