@@ -45,9 +45,11 @@
 # (episode 880) and -0.2035 (episode 420), the IQM over seeds 0-4 was at least -0.189 whatever seed 4 gives (a
 # kept copy's return never falls), so the choice was decided: centre_smoothness 1e-4 with create_graph joins the
 # pendulum preset (hyperparams/improved/gb_bnaf.yml), and seeds 5-9 (heldout_pendulum_csm_seed<N>.csv) were queued.
+# The choice (seeds 0-4, episode 1000): gb_csm1e-4 -0.173, -0.178, -0.185, -0.186, -0.258 (seed 4 at -1.836 until
+# episode 800), IQM -0.183 against -0.207, median -0.185, TV median 64.2 (the TV branch does not hold: above 35.8).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_interior.yml \
-#       --seeds 0,1 --out docs/benchmark/screening/pendulum_interior/PENDULUM_INTERIOR.md
+#       --seeds 0,1,2,3,4 --out docs/benchmark/screening/pendulum_interior/PENDULUM_INTERIOR.md
 hjb0.1:
   csv: pc_hjb0.1.csv
   settings: "the preset (GB-BNAF): noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1"
