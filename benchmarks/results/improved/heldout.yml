@@ -48,6 +48,13 @@
 #   --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds N --conf-file hyperparams/improved/naf.yml --torch-compile
 #       (they ran as --hyperparams model_actions:1 on the first preset's file, the same entry) (heldout_target_ma1)
 # It is the target problem's preset now (`preset: true`); select_target stays as the record.
+# The pendulum's third choice (pendulum_interior.yml: centre_smoothness 1e-4 with create_graph on its preset), run
+# once after the choice (2026-12-21 ninth session), one seed per core and CSV (heldout_pendulum_csm_seed<N>.csv,
+# concatenated):
+#   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
+#       (they ran as --hyperparams centre_smoothness:0.0001 "policy_kwargs:dict(net_arch=[256,128],
+#       keep_best_greedy=True,create_graph=True)" on the second preset's file, the same entry) (heldout_pendulum_csm)
+# It is the pendulum's preset now (`preset: true`); pendulum_hjb stays as the record.
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
@@ -120,9 +127,12 @@ vdp_ma1:
   preset: true
 pendulum_hjb:
   csv: heldout_pendulum_hjb.csv
-  settings: "hyperparams/improved/gb_bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1)"
-  preset: true
+  settings: "the second pendulum preset (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1)"
 target_ma1:
   csv: heldout_target_ma1.csv
   settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5, keep_best_greedy=True, model_actions: 1)"
+  preset: true
+pendulum_csm:
+  csv: heldout_pendulum_csm.csv
+  settings: "hyperparams/improved/gb_bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1, create_graph=True, centre_smoothness: 0.0001)"
   preset: true
