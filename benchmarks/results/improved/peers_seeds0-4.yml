@@ -1,16 +1,18 @@
 # The peers on seeds 0-4 (issue #17, deliverable 3: TD3 and SAC on seeds 0-4 as well as 5-9). Seeds 0-4 are the
 # choice's seeds, so these runs are a record beside the presets' choices, not a confirmation: no choice read them.
-# Run so far (2026-12-21 ninth session, the 2-core AMD EPYC VM, one core per run): TD3 on the pendulum, one process
-# and CSV per seed (seeds04_pendulum_td3_seed<N>.csv; seeds04_pendulum_td3.csv is their concatenation):
+# Run so far (2026-12-21 ninth session, the 2-core AMD EPYC VM, one core per run): TD3 on the pendulum and on the
+# Dubins car, one process and CSV per seed (seeds04_<problem>_td3_seed<N>.csv, concatenated per problem):
 #   python -m sb3_bnaf.benchmark --workers 1 --algos td3 --envs sb3_bnaf/Pendulum-v0 --seeds N \
 #       --csv benchmarks/results/improved/seeds04_pendulum_td3_seedN.csv --runs-dir benchmarks/runs/improved/seeds04_pendulum_td3_seedN
 # Result (episode 1000): TD3 -1.459, -1.493, -1.096, -1.272, -2.814, median -1.459 (DDPG, RESULTS.md's runs: median
 # -0.183; the pendulum preset on its choice's seeds: -0.185). P(the preset beats TD3) 1.00, DDPG 0.44.
-# Not run yet: TD3 on Van der Pol, the Dubins car and the target problem, and SAC on all four (about 40 core-minutes
+# The Dubins car: TD3 -0.813, -1.055, -0.431, -1.006, -0.574, median -0.813 (DDPG, RESULTS.md's runs: median -0.564;
+# the Dubins preset on its choice's seeds: -0.243). P(the preset beats TD3) 1.00, DDPG 0.92.
+# Not run yet: TD3 on Van der Pol and the target problem, and SAC on all four (about 40 core-minutes
 # per problem for TD3 and 60-100 for SAC on this machine).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/peers_seeds0-4.yml --seeds 0,1,2,3,4 \
-#       --only gb_bnaf:sb3_bnaf/Pendulum-v0,ddpg:sb3_bnaf/Pendulum-v0,td3:sb3_bnaf/Pendulum-v0 \
+#       --only gb_bnaf:sb3_bnaf/Pendulum-v0,ddpg:sb3_bnaf/Pendulum-v0,td3:sb3_bnaf/Pendulum-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0 \
 #       --out docs/benchmark/improved/peers_seeds0-4/PEERS_SEEDS0-4.md
 pendulum_csm:
   csv: pi_gb_csm1e-4.csv
@@ -21,4 +23,11 @@ paper:
   settings: "the paper's benchmark (RESULTS.md): the Zoo's DDPG, the authors' settings (hyperparams/ddpg.yml)"
 pendulum_td3:
   csv: seeds04_pendulum_td3.csv
+  settings: "SB3's TD3, DDPG's settings and noise (hyperparams/td3.yml)"
+select_dubins:
+  csv: select_dubins.csv
+  settings: "the Dubins car preset, hyperparams/improved/naf.yml (its choice's seeds)"
+  preset: true
+dubins_td3:
+  csv: seeds04_dubins_td3.csv
   settings: "SB3's TD3, DDPG's settings and noise (hyperparams/td3.yml)"
