@@ -20,8 +20,11 @@
 # centre's step between consecutive states penalised at weight 1e-4 (centre_smoothness; GB-BNAF's centre
 # 1/2 r^-1 g^T grad_x V reaches V's weights only with create_graph=True). Seeds 0-1: -0.173, -0.178 (the second
 # choice -0.192, -0.207); weight 0.01 failed (-2.279), 1e-5 did not pass (-0.207, -0.198). Seeds 0-4: -0.173,
-# -0.178, -0.185, -0.186, -0.258, IQM -0.183 (the second choice's -0.207); TV median 64.2, still chattering. `--hyperparams
-# centre_smoothness:0.0 "policy_kwargs:dict(net_arch=[256,128],keep_best_greedy=True)"` gives the second back.
+# -0.178, -0.185, -0.186, -0.258, IQM -0.183 (the second choice's -0.207), TV median 64.2. Held out
+# (seeds 5-9): -0.161, -0.229, -0.208, -0.534, -0.400, median -0.2295 (gap 0.197; the second choice -0.228 on the
+# same seeds), TV median 45.9 (3.85 x the optimal; the second choice 6.0 x): less saturated, not better on the
+# return. `--hyperparams centre_smoothness:0.0 "policy_kwargs:dict(net_arch=[256,128],keep_best_greedy=True)"`
+# gives the second back.
 sb3_bnaf/Pendulum-v0:
   n_timesteps: 50000
   policy: 'MlpPolicy'

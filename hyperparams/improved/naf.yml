@@ -34,7 +34,9 @@ sb3_bnaf/DubinsCar-v0:
 # Since the second choice on this problem (benchmarks/results/improved/target_model_actions.yml, its rule fixed
 # before the runs: the IQM over seeds 0-4 above -1.531), with it Bellman targets of one unplayed action per
 # replayed state, stepped by the problem's model (model_actions: 1; model-based). Seeds 0-4: -0.251, -1.024,
-# -2.669, -2.035, -0.440, IQM -1.166, median -1.024. `--hyperparams model_actions:0` gives the first choice back.
+# -2.669, -2.035, -0.440, IQM -1.166, median -1.024. Held out (seeds 5-9): -3.393, -1.567, -0.500, -3.071, -0.909,
+# median -1.567 (gap 1.565), where the first choice had -0.787 on the same seeds: it did not hold up.
+# `--hyperparams model_actions:0` gives the first choice back.
 sb3_bnaf/TargetProblem-v0:
   n_timesteps: 100000
   policy: 'MlpPolicy'

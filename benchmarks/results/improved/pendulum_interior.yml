@@ -1,5 +1,5 @@
 # The pendulum's interior controls (issue #17, 2026-12-21 ninth session). The optimal control of the pendulum is
-# interior on every step: a pumping swing-up of amplitude 0.9-1.35 in U = [-2, 2] (sb3_bnaf.optimal.solve, 50
+# interior on every step: a pumping swing-up whose largest |u| is 1.35 in U = [-2, 2] (sb3_bnaf.optimal.solve, 50
 # steps, TV 11.92). The preset (GB-BNAF, keep_best_greedy + noise_greedy_every 5 + hjb_weight 0.1; hyperparams/
 # improved/gb_bnaf.yml) deploys controls at a bound on 82-90 % of the steps, and its control cost alone (0.18-0.19,
 # benchmarks/results/improved/return_parts_heldout.md) exceeds the target gap 0.10. Nothing aimed at an accurate
@@ -31,7 +31,7 @@
 #   its median TV <= 35.8. Then seeds 5-9, once.
 # Added after gb_csm's and rb_all's seed 0 (gb_csm -2.279: its kept copy from episode 100 on, no quiet episode
 # swung up after it; rb_all -1.704; both fail the screen whatever seed 1 gives, so their seed 1 was not run), before
-# they ran, the same rule: smaller weights for gb_csm. GB-BNAF's centre lies tens of half-ranges outside U where
+# they ran, the same rule: smaller weights for gb_csm. GB-BNAF's centre lies up to tens of half-ranges outside U where
 # it chatters (pendulum_control_cost.yml: a median of 5.7), so a step across zero costs lambda * O(100), where a
 # step's reward is at most 0.004 in size (0.01 * 2^2 * 0.1) and the squared Bellman error smaller still: at 0.01
 # the term outweighs the Bellman loss (an estimate, not measured), and these weights bring the two closer:
