@@ -1,0 +1,106 @@
+"""The matrix products of one gradient step: the NAF family against SB3's DDPG, counted (issue #20).
+
+THROUGHPUT.md argues that where the matrix products are most of an update, the ratio of the NAF
+family's training rate to DDPG's tends to the ratio of their products, whatever the overhead around
+them. This script counts them instead of reading them off the code: it builds each algorithm as
+``benchmarks/throughput.py`` does (256-128 ReLU networks, batch 128, ``sb3_bnaf/Pendulum-v0``), fills
+one batch, and runs one ``train()`` call under ``torch.profiler`` with the operands' shapes and FLOPs
+recorded, keeping the matrix products (``aten::mm``, ``addmm``, ``bmm``, ``baddbmm``). Eager, so that
+every product is an aten call it can see; ``torch_compile=True`` runs the same products inside one graph.
+
+    python benchmarks/experiments/update_flops.py [--algos naf,bnaf,rb_bnaf,gb_bnaf,ddpg,td3]
+
+Counting is exact and does not depend on the machine's load, so it can run beside other jobs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import importlib.util
+import pathlib
+
+import numpy as np
+import torch as th
+from stable_baselines3 import TD3
+from stable_baselines3.common.noise import NormalActionNoise
+from torch.profiler import ProfilerActivity, profile
+
+# The product kernels themselves; aten::matmul and aten::linear dispatch to them, so counting these
+# four names counts every product once.
+PRODUCTS = {"aten::mm", "aten::addmm", "aten::bmm", "aten::baddbmm"}
+
+
+def _throughput_module():
+    # throughput.py is a script beside this folder, not a package module: load it by path, as tests do.
+    path = pathlib.Path(__file__).resolve().parents[1] / "throughput.py"
+    spec = importlib.util.spec_from_file_location("throughput", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def build(name: str):
+    throughput = _throughput_module()
+    if name != "td3":
+        return throughput.build(name, n_envs=1)
+    # TD3 as DDPG's settings with TD3's own two critics and delayed actor (issue #17's peer).
+    model = throughput.build("ddpg", n_envs=1)
+    return TD3(
+        "MlpPolicy",
+        model.env,
+        action_noise=NormalActionNoise(np.zeros(1), 0.1 * np.ones(1)),
+        policy_kwargs=dict(net_arch=[256, 128]),
+        learning_rate=1e-3,
+        batch_size=128,
+        tau=0.01,
+        gamma=1.0,
+        learning_starts=128,
+        buffer_size=100_000,
+        seed=0,
+        device="cpu",
+    )
+
+
+def count(name: str, updates: int) -> tuple[float, collections.Counter]:
+    """(matrix-product FLOPs per update, Counter of (op, shapes) per `updates` updates)."""
+    model = build(name)
+    model.learn(256)  # fills one batch; the first updates run here, outside the count
+    with profile(activities=[ProfilerActivity.CPU], record_shapes=True, with_flops=True) as prof:
+        model.train(gradient_steps=updates, batch_size=model.batch_size)
+    products = [event for event in prof.events() if event.name in PRODUCTS]
+    calls = collections.Counter(
+        (e.name.removeprefix("aten::"), tuple(tuple(s) for s in e.input_shapes if s), e.flops) for e in products
+    )
+    return sum(e.flops for e in products) / updates, calls
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--algos", default="naf,bnaf,rb_bnaf,gb_bnaf,ddpg,td3")
+    parser.add_argument("--updates", type=int, default=2, help="updates counted (TD3 updates its actor every second)")
+    args = parser.parse_args()
+    th.set_num_threads(1)
+    print(f"torch {th.__version__}; one train() call of {args.updates} gradient steps, batch 128, 256-128 networks\n")
+    totals = {}
+    for name in args.algos.split(","):
+        per_update, calls = count(name, args.updates)
+        totals[name] = per_update
+        # The hidden 256-128 layer's products (forward, input and weight gradient) are batch x 256 x 128
+        # multiply-adds each, per network in a stacked product; the rest are the thin first and last layers.
+        layer = 2 * 128 * 256 * 128
+        big = sum(n * flops / layer for (_, _, flops), n in calls.items() if flops >= layer)
+        n_calls = sum(calls.values()) / args.updates
+        print(f"## {name}: {per_update / 1e6:.2f} MFLOP of matrix products per update, {n_calls:g} calls")
+        print(f"   the hidden 256x128 layer: {big / args.updates:g} products of {layer / 1e6:.2f} MFLOP per update")
+        for (op, shapes, flops), n in sorted(calls.items(), key=lambda item: -item[0][2] * item[1]):
+            print(f"   {n / args.updates:5g} x {op}{list(shapes)}, {flops / 1e6:.3f} MFLOP each")
+        print()
+    if "ddpg" in totals:
+        print("MFLOP per update relative to DDPG:")
+        for name, per_update in totals.items():
+            print(f"  {name}: {per_update / totals['ddpg']:.3f}")
+
+
+if __name__ == "__main__":
+    main()
