@@ -8,9 +8,13 @@ one batch, and runs one ``train()`` call under ``torch.profiler`` with the opera
 recorded, keeping the matrix products (``aten::mm``, ``addmm``, ``bmm``, ``baddbmm``). Eager, so that
 every product is an aten call it can see; ``torch_compile=True`` runs the same products inside one graph.
 
-    python benchmarks/experiments/update_flops.py [--algos naf,bnaf,rb_bnaf,gb_bnaf,ddpg,td3]
+    python benchmarks/experiments/update_flops.py [--algos naf,bnaf,rb_bnaf,gb_bnaf,ddpg,td3] [--time 7]
 
 Counting is exact and does not depend on the machine's load, so it can run beside other jobs.
+``--time N`` also times each algorithm's products alone, replayed on fresh tensors of the recorded
+shapes (contiguous, where the real backward passes some transposed), N repeats alternating between the
+algorithms, one thread: the floor under an update's time on this machine, and the rate G it runs them
+at. That part is a timing, so run it on an idle machine.
 """
 
 from __future__ import annotations
@@ -19,6 +23,9 @@ import argparse
 import collections
 import importlib.util
 import pathlib
+import statistics
+import time
+from collections.abc import Callable
 
 import numpy as np
 import torch as th
@@ -75,17 +82,45 @@ def count(name: str, updates: int) -> tuple[float, collections.Counter]:
     return sum(e.flops for e in products) / updates, calls
 
 
+def replay(calls: collections.Counter, updates: int) -> Callable[[], None]:
+    """A function that runs `updates` updates' worth of the recorded products on fresh tensors."""
+    ops = {"mm": th.mm, "addmm": th.addmm, "bmm": th.bmm, "baddbmm": th.baddbmm}
+    work = [(ops[op], [th.randn(shape) for shape in shapes]) for (op, shapes, _), n in calls.items() for _ in range(n)]
+
+    def run() -> None:
+        for op, operands in work:
+            op(*operands)
+
+    return run
+
+
+def time_products(runs: dict[str, Callable[[], None]], updates: int, repeats: int) -> dict[str, float]:
+    """Median µs per update of each algorithm's products, the algorithms alternating within each repeat."""
+    samples: dict[str, list[float]] = {name: [] for name in runs}
+    for run in runs.values():
+        run()  # warm-up (page faults, the BLAS's own buffers)
+    for _ in range(repeats):
+        for name, run in runs.items():
+            started = time.perf_counter()
+            for _ in range(50):
+                run()
+            samples[name].append((time.perf_counter() - started) / (50 * updates) * 1e6)
+    return {name: statistics.median(values) for name, values in samples.items()}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--algos", default="naf,bnaf,rb_bnaf,gb_bnaf,ddpg,td3")
     parser.add_argument("--updates", type=int, default=2, help="updates counted (TD3 updates its actor every second)")
+    parser.add_argument("--time", type=int, default=0, metavar="N", help="also time the products alone, N repeats")
     args = parser.parse_args()
     th.set_num_threads(1)
     print(f"torch {th.__version__}; one train() call of {args.updates} gradient steps, batch 128, 256-128 networks\n")
-    totals = {}
+    totals, runs = {}, {}
     for name in args.algos.split(","):
         per_update, calls = count(name, args.updates)
         totals[name] = per_update
+        runs[name] = replay(calls, args.updates)
         # The hidden 256-128 layer's products (forward, input and weight gradient) are batch x 256 x 128
         # multiply-adds each, per network in a stacked product; the rest are the thin first and last layers.
         layer = 2 * 128 * 256 * 128
@@ -100,6 +135,12 @@ def main() -> None:
         print("MFLOP per update relative to DDPG:")
         for name, per_update in totals.items():
             print(f"  {name}: {per_update / totals['ddpg']:.3f}")
+    if args.time:
+        medians = time_products(runs, args.updates, args.time)
+        print(f"\nThe products alone, replayed (median of {args.time} repeats of 50 updates, one thread):")
+        for name, micros in medians.items():
+            relative = f", {micros / medians['ddpg']:.3f} of DDPG's" if "ddpg" in medians else ""
+            print(f"  {name}: {micros:.0f} µs per update, {totals[name] / micros / 1e3:.1f} GFLOP/s{relative}")
 
 
 if __name__ == "__main__":
