@@ -33,7 +33,7 @@ from sb3_bnaf.optimal import reference_value, solve
 def _load_script(name: str):
     """A script of benchmarks/ (not a package) as a module."""
     path = Path(__file__).resolve().parents[1] / "benchmarks" / f"{name}.py"
-    spec = importlib.util.spec_from_file_location(name, path)
+    spec = importlib.util.spec_from_file_location(name.replace("/", "_"), path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -332,6 +332,35 @@ def test_action_gap_matches_the_closed_form_q_function_of_a_linear_quadratic_pro
     # The tails' own dynamic-programming solve (--global-tails) gives the same V*.
     x, left = solution.states[4, 0], k - 4
     assert action_gap.global_return(solution, solution.states[4], left) == pytest.approx(-(x**2) / (1 + left * dt), abs=1e-9)
+
+
+def test_update_flops_counts_every_matrix_product_of_one_update():
+    # THROUGHPUT.md's bound rests on these counts. Independently, for 256-128 networks, batch 128, on the
+    # pendulum (n = 3, m = 1: V, the centre and L each have one output): a forward pass of a network with
+    # input i and output o costs 2B(i*256 + 256*128 + 128*o), its weight gradients the same, and its input
+    # gradients below the first layer 2B(256*128 + 128*o).
+    update_flops = _load_script("experiments/update_flops")
+    batch = 128
+
+    def forward(inputs: int, outputs: int = 1) -> int:
+        return 2 * batch * (inputs * 256 + 256 * 128 + 128 * outputs)
+
+    def hidden_input_gradients(outputs: int = 1) -> int:
+        return 2 * batch * (256 * 128 + 128 * outputs)
+
+    # NAF: V, centre and L forward, the target V forward, then the three networks' weight and input gradients.
+    naf_flops, naf_calls = update_flops.count("naf", 1)
+    assert naf_flops == 4 * forward(3) + 3 * forward(3) + 3 * hidden_input_gradients()
+    # DDPG: the critic (input obs + action) on the batch, the target actor and critic; the critic's backward;
+    # the actor, the critic on its action, and their backward down to the action (the critic's first layer too).
+    ddpg_flops, _ = update_flops.count("ddpg", 1)
+    # (SB3 does not freeze the critic for the actor's loss, so its weight gradients are computed there too.)
+    critic, actor = forward(4), forward(3)
+    critic_update = 2 * critic + actor + critic + hidden_input_gradients()
+    actor_update = actor + critic + critic + hidden_input_gradients() + 2 * batch * 256 * 4 + actor + hidden_input_gradients()
+    assert ddpg_flops == critic_update + actor_update
+    # The three online networks run as one stacked product per layer and pass.
+    assert sum(n for (op, _, _), n in naf_calls.items() if op in ("bmm", "baddbmm")) == sum(naf_calls.values()) == 11
 
 
 def test_action_gap_refuses_a_time_dependent_problem():
