@@ -15,10 +15,13 @@
 # problem -2.368, -2.092, -1.836, -5.364, -5.027, median -2.368 (the preset, tma_ma1.csv: median -1.024; P 0.84).
 # SAC on the pendulum -1.404, -0.648, -2.623, -0.139, -1.086, median -1.086 (the preset: median -0.185; P 0.80).
 # SAC on the Dubins car -1.033, -0.293, -1.271, -0.411, -0.383, median -0.411 (the preset: median -0.243; P 1.00).
-# Not run yet: SAC on Van der Pol and the target problem (about 120 and 110 core-minutes on this machine).
+# Run 2026-12-22 (eleventh session, the 2-core AMD EPYC (Zen 3) VM, the same command form, one core per run, about 20
+# minutes a run): SAC on Van der Pol -0.052, -0.190, -0.173, -0.158, -0.144, median -0.158 (the preset: median -0.057;
+# P(the preset beats SAC) 0.64); SAC on the target problem -3.348, -6.724, -3.717, -3.566, -1.219, median -3.566 (the
+# preset: median -1.024; P 0.92). With these every peer has run on seeds 0-4 on all four problems.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/peers_seeds0-4.yml --seeds 0,1,2,3,4 \
-#       --only gb_bnaf:sb3_bnaf/Pendulum-v0,ddpg:sb3_bnaf/Pendulum-v0,td3:sb3_bnaf/Pendulum-v0,sac:sb3_bnaf/Pendulum-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0,bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,td3:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/TargetProblem-v0,ddpg:sb3_bnaf/TargetProblem-v0,td3:sb3_bnaf/TargetProblem-v0 \
+#       --only gb_bnaf:sb3_bnaf/Pendulum-v0,ddpg:sb3_bnaf/Pendulum-v0,td3:sb3_bnaf/Pendulum-v0,sac:sb3_bnaf/Pendulum-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0,bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,td3:sb3_bnaf/VanDerPol-v0,sac:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/TargetProblem-v0,ddpg:sb3_bnaf/TargetProblem-v0,td3:sb3_bnaf/TargetProblem-v0,sac:sb3_bnaf/TargetProblem-v0 \
 #       --out docs/benchmark/improved/peers_seeds0-4/PEERS_SEEDS0-4.md
 pendulum_csm:
   csv: pi_gb_csm1e-4.csv
@@ -56,4 +59,10 @@ pendulum_sac:
   settings: "SB3's SAC, its own entropy tuning (hyperparams/sac.yml)"
 dubins_sac:
   csv: seeds04_dubins_sac.csv
+  settings: "SB3's SAC, its own entropy tuning (hyperparams/sac.yml)"
+vdp_sac:
+  csv: seeds04_vdp_sac.csv
+  settings: "SB3's SAC, its own entropy tuning (hyperparams/sac.yml)"
+target_sac:
+  csv: seeds04_target_sac.csv
   settings: "SB3's SAC, its own entropy tuning (hyperparams/sac.yml)"
