@@ -30,7 +30,7 @@ from unittest import mock
 
 import numpy as np
 import torch as th
-from stable_baselines3 import DDPG
+from stable_baselines3 import DDPG, TD3
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.noise import OrnsteinUhlenbeckActionNoise
 
@@ -55,9 +55,11 @@ def build(name: str, n_envs: int, buffer_size: int = 100_000, torch_compile: boo
         seed=0,
         device="cpu",
     )
-    if name == "ddpg":
+    if name in ("ddpg", "td3"):
+        # TD3 (not in the default --algos) with DDPG's settings and noise, as issue #17's peer runs.
         noise = OrnsteinUhlenbeckActionNoise(np.zeros(1), 0.3 * np.ones(1))
-        return DDPG("MlpPolicy", env, action_noise=noise, policy_kwargs=dict(net_arch=[256, 128]), **common)
+        peer = DDPG if name == "ddpg" else TD3
+        return peer("MlpPolicy", env, action_noise=noise, policy_kwargs=dict(net_arch=[256, 128]), **common)
     noise = DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=1000)
     return ALGOS[name](
         "MlpPolicy", env, action_noise=noise, torch_compile=torch_compile, policy_kwargs=dict(net_arch=[256, 128]), **common

@@ -27,10 +27,7 @@ import statistics
 import time
 from collections.abc import Callable
 
-import numpy as np
 import torch as th
-from stable_baselines3 import TD3
-from stable_baselines3.common.noise import NormalActionNoise
 from torch.profiler import ProfilerActivity, profile
 
 # The product kernels themselves; aten::matmul and aten::linear dispatch to them, so counting these
@@ -47,31 +44,9 @@ def _throughput_module():
     return module
 
 
-def build(name: str):
-    throughput = _throughput_module()
-    if name != "td3":
-        return throughput.build(name, n_envs=1)
-    # TD3 as DDPG's settings with TD3's own two critics and delayed actor (issue #17's peer).
-    model = throughput.build("ddpg", n_envs=1)
-    return TD3(
-        "MlpPolicy",
-        model.env,
-        action_noise=NormalActionNoise(np.zeros(1), 0.1 * np.ones(1)),
-        policy_kwargs=dict(net_arch=[256, 128]),
-        learning_rate=1e-3,
-        batch_size=128,
-        tau=0.01,
-        gamma=1.0,
-        learning_starts=128,
-        buffer_size=100_000,
-        seed=0,
-        device="cpu",
-    )
-
-
 def count(name: str, updates: int) -> tuple[float, collections.Counter]:
     """(matrix-product FLOPs per update, Counter of (op, shapes) per `updates` updates)."""
-    model = build(name)
+    model = _throughput_module().build(name, n_envs=1)
     model.learn(256)  # fills one batch; the first updates run here, outside the count
     with profile(activities=[ProfilerActivity.CPU], record_shapes=True, with_flops=True) as prof:
         model.train(gradient_steps=updates, batch_size=model.batch_size)
