@@ -13,8 +13,8 @@ every product is an aten call it can see; ``torch_compile=True`` runs the same p
 Counting is exact and does not depend on the machine's load, so it can run beside other jobs.
 ``--time N`` also times each algorithm's products alone, replayed on fresh tensors of the recorded
 shapes (contiguous, where the real backward passes some transposed), N repeats alternating between the
-algorithms, one thread: the floor under an update's time on this machine, and the rate G it runs them
-at. That part is a timing, so run it on an idle machine.
+algorithms, one thread: the floor under an update's time on this machine, and the rate at which it runs
+them. That part is a timing, so run it on an idle machine.
 """
 
 from __future__ import annotations
@@ -45,7 +45,7 @@ def _throughput_module():
 
 
 def count(name: str, updates: int) -> tuple[float, collections.Counter]:
-    """(matrix-product FLOPs per update, Counter of (op, shapes) per `updates` updates)."""
+    """(matrix-product FLOPs per update, Counter of (op, operand shapes, FLOPs) over `updates` updates)."""
     model = _throughput_module().build(name, n_envs=1)
     model.learn(256)  # fills one batch; the first updates run here, outside the count
     with profile(activities=[ProfilerActivity.CPU], record_shapes=True, with_flops=True) as prof:
