@@ -334,11 +334,12 @@ def test_action_gap_matches_the_closed_form_q_function_of_a_linear_quadratic_pro
     assert action_gap.global_return(solution, solution.states[4], left) == pytest.approx(-(x**2) / (1 + left * dt), abs=1e-9)
 
 
-def test_update_flops_counts_every_matrix_product_of_one_update():
+def test_update_flops_counts_every_matrix_product_of_one_update(monkeypatch):
     # THROUGHPUT.md's bound rests on these counts. Independently, for 256-128 networks, batch 128, on the
     # pendulum (n = 3, m = 1: V, the centre and L each have one output): a forward pass of a network with
     # input i and output o costs 2B(i*256 + 256*128 + 128*o), its weight gradients the same, and its input
     # gradients below the first layer 2B(256*128 + 128*o).
+    monkeypatch.syspath_prepend(Path(__file__).resolve().parents[1] / "benchmarks" / "experiments")  # its update_ab
     update_flops = _load_script("experiments/update_flops")
     batch = 128
 

@@ -1,7 +1,7 @@
 """What the A/B scripts of one update share: a trained Pendulum model and alternating timings.
 
-Used by ``compiled_optimizer_ab.py`` and ``func_grad_ab.py`` (run them as scripts: this module is
-imported from their folder).
+Used by the A/B scripts of this folder and by ``update_flops.py --time`` (run them as scripts: this module
+is imported from their folder).
 """
 
 from __future__ import annotations

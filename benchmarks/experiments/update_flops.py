@@ -24,11 +24,11 @@ import collections
 import importlib.util
 import pathlib
 import statistics
-import time
 from collections.abc import Callable
 
 import torch as th
 from torch.profiler import ProfilerActivity, profile
+from update_ab import alternating_microseconds  # this folder
 
 # The product kernels themselves; aten::matmul and aten::linear dispatch to them, so counting these
 # four names counts every product once.
@@ -69,20 +69,6 @@ def replay(calls: collections.Counter, updates: int) -> Callable[[], None]:
     return run
 
 
-def time_products(runs: dict[str, Callable[[], None]], updates: int, repeats: int) -> dict[str, float]:
-    """Median µs per update of each algorithm's products, the algorithms alternating within each repeat."""
-    samples: dict[str, list[float]] = {name: [] for name in runs}
-    for run in runs.values():
-        run()  # warm-up (page faults, the BLAS's own buffers)
-    for _ in range(repeats):
-        for name, run in runs.items():
-            started = time.perf_counter()
-            for _ in range(50):
-                run()
-            samples[name].append((time.perf_counter() - started) / (50 * updates) * 1e6)
-    return {name: statistics.median(values) for name, values in samples.items()}
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--algos", default="naf,bnaf,rb_bnaf,gb_bnaf,ddpg,td3")
@@ -111,8 +97,10 @@ def main() -> None:
         for name, per_update in totals.items():
             print(f"  {name}: {per_update / totals['ddpg']:.3f}")
     if args.time:
-        medians = time_products(runs, args.updates, args.time)
-        print(f"\nThe products alone, replayed (median of {args.time} repeats of 50 updates, one thread):")
+        # One call of a replay is `updates` updates' worth of products.
+        timings = alternating_microseconds(runs, updates=50, repeats=args.time)
+        medians = {name: statistics.median(values) / args.updates for name, values in timings.items()}
+        print(f"\nThe products alone, replayed (median of {args.time} repeats of 50 calls, one thread):")
         for name, micros in medians.items():
             relative = f", {micros / medians['ddpg']:.3f} of DDPG's" if "ddpg" in medians else ""
             print(f"  {name}: {micros:.0f} µs per update, {totals[name] / micros / 1e3:.1f} GFLOP/s{relative}")
