@@ -1,0 +1,38 @@
+# More noise-free episodes for the selection (issue #17, 2026-12-22 twelfth session). On every problem the presets'
+# gain is mostly selection among the policies a run has played (keep_best_greedy deploys the best quiet episode's
+# network; IMPROVED.md, "Where it stands"): the online networks at episode 1000 are worse than the kept copies. Only
+# k = 5 was ever screened for noise_greedy_every (200 quiet episodes of 1000). With k = 2 there are 500 candidates
+# for the selection, and half of the replayed transitions are the greedy policy's own (the trajectory it deploys),
+# at the price of half the exploring episodes. Candidate, on top of each problem's preset (the file of its choice on
+# seeds 0-4, not of any held-out result):
+#   ge2: --conf-file hyperparams/improved/<algo>.yml --hyperparams noise_greedy_every:2
+#        target problem: --algos naf --torch-compile (as the preset's runs); pendulum: --algos gb_bnaf
+# Screen: seeds 0 and 1, 1000 episodes, one core and one CSV per seed (ge2_<problem>_seed<N>.csv; ge2_<problem>.csv
+# is their concatenation), e.g.
+#   python -m sb3_bnaf.benchmark --workers 1 --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds 0 --torch-compile \
+#       --conf-file hyperparams/improved/naf.yml --hyperparams noise_greedy_every:2 \
+#       --csv benchmarks/results/improved/ge2_target_seed0.csv --runs-dir benchmarks/runs/improved/ge2_target_seed0
+# The rule, written and committed before any of these runs started.
+# * Target problem. The preset (tma_ma1.csv) on seeds 0-1: -0.251, -1.024 (mean -0.637); on seeds 0-4 IQM -1.166.
+#   Screen: ge2 goes on to seeds 2-4 if its mean final greedy return (episode 1000, the deployed copy) over seeds
+#   0-1 is above -0.637. Choice (seeds 0-4): it becomes the target problem's preset if its IQM over seeds 0-4 is
+#   above -1.166; then seeds 5-9, once.
+# * Pendulum. The preset (pi_gb_csm1e-4.csv) on seeds 0-1: -0.173, -0.178 (mean -0.1757); on seeds 0-4 IQM -0.183.
+#   Screen: ge2 goes on to seeds 2-4 if its mean over seeds 0-1 is above -0.1757. Choice: it becomes the pendulum's
+#   preset if its IQM over seeds 0-4 is above -0.183; then seeds 5-9, once.
+# Report:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/greedy_every.yml \
+#       --seeds 0,1 --only naf:sb3_bnaf/TargetProblem-v0,gb_bnaf:sb3_bnaf/Pendulum-v0 \
+#       --out docs/benchmark/screening/greedy_every/GREEDY_EVERY.md
+target_preset:
+  csv: tma_ma1.csv
+  settings: "the target problem's preset: hyperparams/improved/naf.yml (keep_best_greedy, noise_greedy_every 5, model_actions 1)"
+target_ge2:
+  csv: ge2_target.csv
+  settings: "the target problem's preset with noise_greedy_every: 2"
+pendulum_preset:
+  csv: pi_gb_csm1e-4.csv
+  settings: "the pendulum's preset: hyperparams/improved/gb_bnaf.yml (keep_best_greedy, noise_greedy_every 5, hjb_weight 0.1, centre_smoothness 1e-4, create_graph)"
+pendulum_ge2:
+  csv: ge2_pendulum.csv
+  settings: "the pendulum's preset with noise_greedy_every: 2"
