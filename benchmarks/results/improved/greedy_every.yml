@@ -25,6 +25,17 @@
 # kept copy from episode 600), seed 1 -2.022 (TV 10.6; the preset's -1.024), mean -1.025 against the preset's
 # -0.637: it fails, and seeds 2-4 are not run. Its seed 1 climbed slowly (-3.28 from episode 300 to 600, -2.39 at
 # 800), as the preset's seed 1 did (-2.585 from 500 to 700).
+# Added after the target problem's screen, before any Van der Pol run (2026-12-22): the same candidate on Van der
+# Pol as a remedy for stuck runs. noise_greedy_every was introduced for them (OPTIONS.md: a greedy policy pinned at
+# a bound deploys a trajectory the noisy episodes never visit); k = 2 puts that trajectory into half of the
+# episodes. The Van der Pol preset (BNAF, hyperparams/improved/bnaf.yml: keep_best_greedy, noise_greedy_every 5,
+# centre_smoothness 0.01, model_actions 1; --torch-compile as its runs) on seeds 0-4 (vma_csm_ma1.csv): -0.0421,
+# -0.0473, -0.0567, -0.7929 (seed 3 stuck on a nearly constant control), -0.1625; IQM -0.0888. Its gap target is
+# met; what it lacks is robustness, which shows on its seeds 3 and 4, so these two are the screen's seeds:
+# * Screen (seeds 3 and 4): ge2 goes on to seeds 0-2 if its mean over seeds 3-4 is above the preset's -0.4777 and
+#   neither seed's TV exceeds 3 x the optimal control's (1.54).
+# * Choice (seeds 0-4): it becomes the Van der Pol preset if its IQM over seeds 0-4 is above -0.0888 and its median
+#   TV is at most 1.54; then seeds 5-9, once.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/greedy_every.yml \
 #       --seeds 0,1 --only naf:sb3_bnaf/TargetProblem-v0,gb_bnaf:sb3_bnaf/Pendulum-v0 \
@@ -41,3 +52,9 @@ pendulum_preset:
 pendulum_ge2:
   csv: ge2_pendulum.csv
   settings: "the pendulum's preset with noise_greedy_every: 2"
+vdp_preset:
+  csv: vma_csm_ma1.csv
+  settings: "the Van der Pol preset: hyperparams/improved/bnaf.yml (keep_best_greedy, noise_greedy_every 5, centre_smoothness 0.01, model_actions 1)"
+vdp_ge2:
+  csv: ge2_vdp.csv
+  settings: "the Van der Pol preset with noise_greedy_every: 2"
