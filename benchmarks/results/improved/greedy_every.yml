@@ -25,6 +25,11 @@
 # kept copy from episode 600), seed 1 -2.022 (TV 10.6; the preset's -1.024), mean -1.025 against the preset's
 # -0.637: it fails, and seeds 2-4 are not run. Its seed 1 climbed slowly (-3.28 from episode 300 to 600, -2.39 at
 # 800), as the preset's seed 1 did (-2.585 from 500 to 700).
+# Screen result, pendulum (the same machine and form): seed 0 -0.1782 (TV 52.0), seed 1 -0.1781 (TV 70.1), mean
+# -0.1782 against the preset's -0.1757: it fails (by 0.0025), and seeds 2-4 are not run. Both seeds climbed
+# faster than the preset's (seed 0 -0.209 at episode 400, where the preset's was -0.953) and ended where the
+# preset's ended, -0.17 to -0.18: on the pendulum more candidates for the selection do not lower the control cost,
+# the floor of what GB-BNAF's greedy policies reach.
 # Added after the target problem's screen, before any Van der Pol run (2026-12-22): the same candidate on Van der
 # Pol as a remedy for stuck runs. noise_greedy_every was introduced for them (OPTIONS.md: a greedy policy pinned at
 # a bound deploys a trajectory the noisy episodes never visit); k = 2 puts that trajectory into half of the
