@@ -1,0 +1,30 @@
+# The pendulum: the weight of the centre's smoothness between the two screened ones (issue #17, 2026-12-22 twelfth
+# session). The pendulum's preset (GB-BNAF: keep_best_greedy, noise_greedy_every 5, hjb_weight 0.1,
+# centre_smoothness 1e-4 with create_graph; hyperparams/improved/gb_bnaf.yml) pays 0.14-0.18 for control where the
+# optimal control pays 0.032: its deployed controls are at a bound on 40-64 % of the steps
+# (return_parts_pendulum_interior.md). Of the smoothness weights screened (pendulum_interior.yml) 1e-5 gave seeds
+# 0-1 -0.207, -0.198 (TV 63.8, 61.1), 1e-4 -0.173, -0.178 (TV 50.6, 91.5) and 0.01 -2.279 (TV 16.9: its greedy
+# episodes stopped swinging up); the saturation fell as the weight grew, and no weight between 1e-4 and 0.01 ran.
+# More noise-free episodes did not move the control cost (greedy_every.yml). Candidate, the preset with the weight
+# ten times larger:
+#   csm1e-3: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_smoothness:0.001
+# Screen: seeds 0 and 1, 1000 episodes, one core and one CSV per seed (pcs_csm1e-3_seed<N>.csv; pcs_csm1e-3.csv is
+# their concatenation), e.g.
+#   python -m sb3_bnaf.benchmark --workers 1 --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds 0 \
+#       --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_smoothness:0.001 \
+#       --csv benchmarks/results/improved/pcs_csm1e-3_seed0.csv --runs-dir benchmarks/runs/improved/pcs_csm1e-3_seed0
+# The rule, written and committed before either run started. The preset (pi_gb_csm1e-4.csv) on seeds 0-1: -0.173,
+# -0.178 (mean -0.1757); on seeds 0-4 IQM -0.183.
+# * Screen: it goes on to seeds 2-4 if its mean final greedy return (episode 1000, the deployed copy) over seeds 0-1
+#   is above -0.1757.
+# * Choice (seeds 0-4): it becomes the pendulum's preset if its IQM over seeds 0-4 is above -0.183; then seeds 5-9,
+#   once.
+# Report:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_csm1e-3.yml \
+#       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_csm1e-3/PENDULUM_CSM1E-3.md
+preset:
+  csv: pi_gb_csm1e-4.csv
+  settings: "the pendulum's preset: hyperparams/improved/gb_bnaf.yml (centre_smoothness 1e-4)"
+csm1e-3:
+  csv: pcs_csm1e-3.csv
+  settings: "the preset with centre_smoothness: 0.001"
