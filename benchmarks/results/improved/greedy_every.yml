@@ -41,6 +41,10 @@
 #   neither seed's TV exceeds 3 x the optimal control's (1.54).
 # * Choice (seeds 0-4): it becomes the Van der Pol preset if its IQM over seeds 0-4 is above -0.0888 and its median
 #   TV is at most 1.54; then seeds 5-9, once.
+# Screen result, Van der Pol (seeds 3 and 4, --torch-compile, one core per run): seed 3 -0.9069 (TV 0.447; stuck
+# again, as the preset's seed 3 was at -0.7929), seed 4 -0.0409 (TV 1.272; the preset's -0.1625), mean -0.4739
+# against -0.4777, both TV <= 1.54: it passes (by 0.004, on seed 4 alone; it is no remedy for seed 3's stuck run),
+# and seeds 0-2 (ge2_vdp_seed<N>.csv) were queued.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/greedy_every.yml \
 #       --seeds 0,1 --only naf:sb3_bnaf/TargetProblem-v0,gb_bnaf:sb3_bnaf/Pendulum-v0 \
