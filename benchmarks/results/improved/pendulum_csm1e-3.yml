@@ -19,6 +19,12 @@
 #   is above -0.1757.
 # * Choice (seeds 0-4): it becomes the pendulum's preset if its IQM over seeds 0-4 is above -0.183; then seeds 5-9,
 #   once.
+# Screen result (2026-12-22, the 2-core AMD EPYC VM (Zen 3, AVX2), one core per run; episode 1000, the deployed
+# copy): seed 0 -0.2017 (TV 33.8), seed 1 -0.1726 (TV 30.0), mean -0.1872 against the preset's -0.1757: it fails,
+# and seeds 2-4 are not run. Both seeds' controls are within the chattering target (TV <= 35.8, 3 x the optimal
+# 11.92; the preset's seeds 0-1: 50.6, 91.5), at 0.011 less return on average. This rule has no TV branch (the one
+# of pendulum_interior.yml had: within 0.02 of the return and both TV <= 35.8, which this result meets); the rule
+# was fixed before the runs, so it stands, and the smoother controls stay a screening result, not a preset.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_csm1e-3.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_csm1e-3/PENDULUM_CSM1E-3.md
