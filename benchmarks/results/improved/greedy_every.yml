@@ -45,6 +45,13 @@
 # again, as the preset's seed 3 was at -0.7929), seed 4 -0.0409 (TV 1.272; the preset's -0.1625), mean -0.4739
 # against -0.4777, both TV <= 1.54: it passes (by 0.004, on seed 4 alone; it is no remedy for seed 3's stuck run),
 # and seeds 0-2 (ge2_vdp_seed<N>.csv) were queued.
+# The choice (seeds 0-4, episode 1000, the deployed copy): seed 0 -1.0243 (TV 0.160), seed 1 -0.3278 (TV 0.006),
+# seed 3 -0.9069, seed 4 -0.0409: seeds 0 and 1 ended stuck on nearly constant controls (the preset's were at
+# -0.042 and -0.047). With these four the IQM over seeds 0-4 (the mean of the middle three) is at most -0.425
+# whatever seed 2 gives (at best the middle three are -0.907, -0.328, -0.041), below -0.0888: it fails, and seed 2
+# was not run (ge2_vdp.csv holds seeds 0, 1, 3, 4). On Van der Pol half the episodes noise-free made three of four
+# runs stuck, where the preset had one of five: fewer exploring episodes, and the pinned greedy trajectory in half
+# of the replay.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/greedy_every.yml \
 #       --seeds 0,1 --only naf:sb3_bnaf/TargetProblem-v0,gb_bnaf:sb3_bnaf/Pendulum-v0 \
