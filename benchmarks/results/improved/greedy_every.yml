@@ -56,6 +56,8 @@
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/greedy_every.yml \
 #       --seeds 0,1 --only naf:sb3_bnaf/TargetProblem-v0,gb_bnaf:sb3_bnaf/Pendulum-v0 \
 #       --out docs/benchmark/screening/greedy_every/GREEDY_EVERY.md
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/greedy_every.yml \
+#       --seeds 0,1,3,4 --only bnaf:sb3_bnaf/VanDerPol-v0 --out docs/benchmark/screening/greedy_every/GREEDY_EVERY_VDP.md
 target_preset:
   csv: tma_ma1.csv
   settings: "the target problem's preset: hyperparams/improved/naf.yml (keep_best_greedy, noise_greedy_every 5, model_actions 1)"
