@@ -25,6 +25,13 @@
 # 11.92; the preset's seeds 0-1: 50.6, 91.5), at 0.011 less return on average. This rule has no TV branch (the one
 # of pendulum_interior.yml had: within 0.02 of the return and both TV <= 35.8, which this result meets); the rule
 # was fixed before the runs, so it stands, and the smoother controls stay a screening result, not a preset.
+# A second rule, on the chattering target, added after the screen and before seeds 2-4 ran (2026-12-22). It was
+# written after seeing seeds 0-1 (whose TV meets it), so those seeds are no test of it; seeds 2-4 are part of the
+# choice, and the held-out seeds 5-9 are the test. The issue's targets are the return's gap and the greedy control's
+# TV (within 3x the optimal on the pendulum), and the preset meets neither held out (gap 0.197, TV 3.85x).
+# * Choice (TV, seeds 0-4): csm1e-3 becomes the pendulum's preset if its median TV over seeds 0-4 is <= 35.8 and its
+#   IQM is at least -0.203 (within 0.02 of the preset's -0.183, the tolerance of pendulum_interior.yml's TV branch).
+#   Then seeds 5-9, once (heldout_pendulum_csm1e-3_seed<N>.csv).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_csm1e-3.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_csm1e-3/PENDULUM_CSM1E-3.md
