@@ -18,6 +18,10 @@
 #   is above -0.637.
 # * Choice (seeds 0-4): it becomes the target problem's preset if its IQM over seeds 0-4 is above -1.166; then
 #   seeds 5-9, once.
+# Screen result (2026-12-22, the 2-core AMD EPYC VM (Zen 3, AVX2), one core per run; episode 1000, the deployed
+# copy): seed 0 -1.560 (TV 11.1; the preset's -0.251), seed 1 -0.813 (TV 10.0; the preset's -1.024), mean -1.186
+# against the preset's -0.637: it fails, and seeds 2-4 are not run. A run took 24-28 minutes, against about 11 for
+# the preset (each update steps 128 x 4 model transitions, RK4 with 10 sub-steps).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/target_model_actions4.yml \
 #       --seeds 0,1 --only naf:sb3_bnaf/TargetProblem-v0 --out docs/benchmark/screening/target_model_actions4/TARGET_MODEL_ACTIONS4.md
