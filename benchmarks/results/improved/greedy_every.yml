@@ -52,6 +52,13 @@
 # was not run (ge2_vdp.csv holds seeds 0, 1, 3, 4). On Van der Pol half the episodes noise-free made three of four
 # runs stuck, where the preset had one of five: fewer exploring episodes, and the pinned greedy trajectory in half
 # of the replay.
+# Added after the three screens above, before its runs (2026-12-22): k = 3 on the target problem, between the
+# screened 2 (seed 0 -0.028, the best return there; seed 1 -2.022, slower than the preset's) and the preset's 5:
+# 333 quiet episodes for the selection, two exploring episodes of three.
+#   ge3: --torch-compile --conf-file hyperparams/improved/naf.yml --hyperparams noise_greedy_every:3
+#   (ge3_target_seed<N>.csv; ge3_target.csv their concatenation)
+# * Screen: ge3 goes on to seeds 2-4 if its mean over seeds 0-1 is above the preset's -0.637. Choice: it becomes the
+#   target problem's preset if its IQM over seeds 0-4 is above -1.166; then seeds 5-9, once.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/greedy_every.yml \
 #       --seeds 0,1 --only naf:sb3_bnaf/TargetProblem-v0,gb_bnaf:sb3_bnaf/Pendulum-v0 \
@@ -76,3 +83,6 @@ vdp_preset:
 vdp_ge2:
   csv: ge2_vdp.csv
   settings: "the Van der Pol preset with noise_greedy_every: 2"
+target_ge3:
+  csv: ge3_target.csv
+  settings: "the target problem's preset with noise_greedy_every: 3"
