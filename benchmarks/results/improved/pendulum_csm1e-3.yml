@@ -32,9 +32,14 @@
 # * Choice (TV, seeds 0-4): csm1e-3 becomes the pendulum's preset if its median TV over seeds 0-4 is <= 35.8 and its
 #   IQM is at least -0.203 (within 0.02 of the preset's -0.183, the tolerance of pendulum_interior.yml's TV branch).
 #   Then seeds 5-9, once (heldout_pendulum_csm1e-3_seed<N>.csv).
+# The choice (seeds 0-4, episode 1000, the deployed copy): -0.2017, -0.1726, -0.1826 (TV 56.4), -0.1770 (TV 49.9),
+# -1.2433 (TV 24.4; seed 4 did not finish the swing-up, as the preset's seed 4 stayed at -1.997 until episode 800);
+# IQM -0.1871 (the mean of the middle three; the preset's -0.183: the return rule fails), median TV 33.8 <= 35.8 and
+# IQM >= -0.203: the TV rule passes. centre_smoothness 1e-3 is the pendulum's preset now
+# (hyperparams/improved/gb_bnaf.yml), and seeds 5-9 (heldout_pendulum_csm1e-3_seed<N>.csv) were queued.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_csm1e-3.yml \
-#       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_csm1e-3/PENDULUM_CSM1E-3.md
+#       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_csm1e-3/PENDULUM_CSM1E-3.md
 preset:
   csv: pi_gb_csm1e-4.csv
   settings: "the pendulum's preset: hyperparams/improved/gb_bnaf.yml (centre_smoothness 1e-4)"
