@@ -59,6 +59,9 @@
 #   (ge3_target_seed<N>.csv; ge3_target.csv their concatenation)
 # * Screen: ge3 goes on to seeds 2-4 if its mean over seeds 0-1 is above the preset's -0.637. Choice: it becomes the
 #   target problem's preset if its IQM over seeds 0-4 is above -1.166; then seeds 5-9, once.
+# Screen result, target problem, k = 3: seed 0 -2.062 (TV 16.5; k = 2 gave -0.028, the preset -0.251), seed 1
+# -2.068 (TV 11.0), mean -2.065 against -0.637: it fails, and seeds 2-4 are not run. Over k = 2, 3, 5 the
+# target problem's seeds 0-1 move by up to 2 in return with no order in k: the per-seed spread, not k, decides.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/greedy_every.yml \
 #       --seeds 0,1 --only naf:sb3_bnaf/TargetProblem-v0,gb_bnaf:sb3_bnaf/Pendulum-v0 \
