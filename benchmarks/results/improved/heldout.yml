@@ -54,7 +54,13 @@
 #   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
 #       (they ran as --hyperparams centre_smoothness:0.0001 "policy_kwargs:dict(net_arch=[256,128],
 #       keep_best_greedy=True,create_graph=True)" on the second preset's file, the same entry) (heldout_pendulum_csm)
-# It is the pendulum's preset now (`preset: true`); pendulum_hjb stays as the record.
+# It was the pendulum's preset then; pendulum_hjb stays as the record.
+# The pendulum's fourth choice (pendulum_csm1e-3.yml: centre_smoothness 1e-3 on its preset, chosen by that file's
+# rule on the chattering target), run once after the choice (2026-12-22 twelfth session), one seed per core and CSV
+# (heldout_pendulum_csm1e-3_seed<N>.csv, concatenated):
+#   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
+#                                                                                     (heldout_pendulum_csm1e-3)
+# It is the pendulum's preset now (`preset: true`); pendulum_csm stays as the record.
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
@@ -137,5 +143,8 @@ target_ma1:
   preset: true
 pendulum_csm:
   csv: heldout_pendulum_csm.csv
-  settings: "hyperparams/improved/gb_bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1, create_graph=True, centre_smoothness: 0.0001)"
+  settings: "the third pendulum preset (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1, create_graph=True, centre_smoothness: 0.0001)"
+pendulum_csm1e-3:
+  csv: heldout_pendulum_csm1e-3.csv
+  settings: "hyperparams/improved/gb_bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1, create_graph=True, centre_smoothness: 0.001)"
   preset: true
