@@ -29,7 +29,9 @@
 # runs, failed; its second rule, on the chattering target, was written after the screen and before seeds 2-4): the
 # smoothness weight 1e-3 instead of 1e-4. Seeds 0-4: -0.2017, -0.1726, -0.1826, -0.1770, -1.2433 (TV 33.8, 30.0,
 # 56.4, 49.9, 24.4), IQM -0.187 (the third choice's -0.183), median TV 33.8 (at most 35.8, 3 x the optimal 11.92;
-# the third choice's 64.2). `--hyperparams centre_smoothness:0.0001` gives the third back.
+# the third choice's 64.2). Held out (seeds 5-9): -0.2045, -0.1834, -0.1847, -0.2912, -0.1960, median -0.1960
+# (gap 0.164; the third choice -0.2295 on the same seeds), TV median 45.4 (3.81 x the optimal: the chattering
+# target not met). `--hyperparams centre_smoothness:0.0001` gives the third back.
 sb3_bnaf/Pendulum-v0:
   n_timesteps: 50000
   policy: 'MlpPolicy'

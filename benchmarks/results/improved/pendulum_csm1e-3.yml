@@ -37,6 +37,9 @@
 # IQM -0.1871 (the mean of the middle three; the preset's -0.183: the return rule fails), median TV 33.8 <= 35.8 and
 # IQM >= -0.203: the TV rule passes. centre_smoothness 1e-3 is the pendulum's preset now
 # (hyperparams/improved/gb_bnaf.yml), and seeds 5-9 (heldout_pendulum_csm1e-3_seed<N>.csv) were queued.
+# Held out (seeds 5-9, run once, heldout.yml's pendulum_csm1e-3): -0.2045 (TV 45.4), -0.1834 (52.1), -0.1847
+# (52.0), -0.2912 (13.0), -0.1960 (27.7); median -0.1960 (gap 0.164, the third preset's 0.197 on the same seeds),
+# IQM -0.195, TV median 45.4 (3.81 x the optimal): better on the return, and not within the chattering target.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_csm1e-3.yml \
 #       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_csm1e-3/PENDULUM_CSM1E-3.md
