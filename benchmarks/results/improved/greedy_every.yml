@@ -21,8 +21,8 @@
 #   Screen: ge2 goes on to seeds 2-4 if its mean over seeds 0-1 is above -0.1757. Choice: it becomes the pendulum's
 #   preset if its IQM over seeds 0-4 is above -0.183; then seeds 5-9, once.
 # Screen result, target problem (2026-12-22, the 2-core AMD EPYC VM (Zen 3, AVX2), one core per run; episode 1000,
-# the deployed copy): seed 0 -0.028 (TV 19.8; gap 0.026, the best return any run of the family has had there; its
-# kept copy from episode 600), seed 1 -2.022 (TV 10.6; the preset's -1.024), mean -1.025 against the preset's
+# the deployed copy): seed 0 -0.028 (TV 19.8; gap 0.026, the best return of any family run in the committed
+# CSVs; its kept copy from episode 600), seed 1 -2.022 (TV 10.6; the preset's -1.024), mean -1.025 against the preset's
 # -0.637: it fails, and seeds 2-4 are not run. Its seed 1 climbed slowly (-3.28 from episode 300 to 600, -2.39 at
 # 800), as the preset's seed 1 did (-2.585 from 500 to 700).
 # Screen result, pendulum (the same machine and form): seed 0 -0.1782 (TV 52.0), seed 1 -0.1781 (TV 70.1), mean
