@@ -40,6 +40,16 @@
 # Held out (seeds 5-9, run once, heldout.yml's pendulum_csm1e-3): -0.2045 (TV 45.4), -0.1834 (52.1), -0.1847
 # (52.0), -0.2912 (13.0), -0.1960 (27.7); median -0.1960 (gap 0.164, the third preset's 0.197 on the same seeds),
 # IQM -0.195, TV median 45.4 (3.81 x the optimal): better on the return, and not within the chattering target.
+# Added after the held-out result, before its runs (2026-12-22): the weight three times larger again, a screen only.
+# Along 1e-5, 1e-4, 1e-3 the screen's TV fell (62, 71, 32 median over seeds 0-1) at about the same return, and 0.01
+# failed (-2.279): 3e-3 asks whether the chattering target holds with the return kept.
+#   csm3e-3: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_smoothness:0.003
+#   (pcs_csm3e-3_seed<N>.csv; pcs_csm3e-3.csv their concatenation)
+# * Screen (seeds 0-1), on the preset now (csm1e-3: -0.2017, -0.1726, mean -0.1872, TV 33.8, 30.0): csm3e-3 goes on
+#   to seeds 2-4 if its mean over seeds 0-1 is above -0.1872, or at least -0.2072 (within 0.02) with both seeds'
+#   TV <= 35.8 and their median TV below 31.9 (the preset's).
+# * Choice (seeds 0-4): it becomes the pendulum's preset if its IQM over seeds 0-4 is above -0.187, or at least
+#   -0.207 with a median TV below 33.8 (the preset's) and <= 35.8; then seeds 5-9, once.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_csm1e-3.yml \
 #       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_csm1e-3/PENDULUM_CSM1E-3.md
@@ -49,3 +59,6 @@ preset:
 csm1e-3:
   csv: pcs_csm1e-3.csv
   settings: "the preset with centre_smoothness: 0.001"
+csm3e-3:
+  csv: pcs_csm3e-3.csv
+  settings: "the fourth preset with centre_smoothness: 0.003"
