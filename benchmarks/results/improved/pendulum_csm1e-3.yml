@@ -50,6 +50,9 @@
 #   TV <= 35.8 and their median TV below 31.9 (the preset's).
 # * Choice (seeds 0-4): it becomes the pendulum's preset if its IQM over seeds 0-4 is above -0.187, or at least
 #   -0.207 with a median TV below 33.8 (the preset's) and <= 35.8; then seeds 5-9, once.
+# Screen result (csm3e-3, the same machine and form): seed 0 -0.3965 (TV 27.8), seed 1 -1.8050 (TV 6.9; its greedy
+# episodes stopped swinging up, as with 0.01), mean -1.101: it fails both branches, and seeds 2-4 are not run. Along
+# the weights the pendulum's usable range ends between 1e-3 and 3e-3.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_csm1e-3.yml \
 #       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_csm1e-3/PENDULUM_CSM1E-3.md
