@@ -1,0 +1,39 @@
+# The pendulum: a smooth activation in the networks instead of the paper's ReLU (issue #17, 2026-12-22 thirteenth
+# session). GB-BNAF's centre is 1/2 r^-1 g^T grad_x V. With ReLU layers V is piecewise linear in x, so grad_x V is
+# piecewise constant: the centre jumps where the state crosses from one linear region into the next, and within a
+# region the HJB residual (hjb_weight, which reads grad_x V) and the centre's smoothness (centre_smoothness) see a
+# gradient whose own derivative in x is zero. The pendulum's preset pays 0.14-0.18 for control where the optimal
+# control pays 0.032, and its deployed controls' TV is 3.81 x the optimal held out (target 3). A smooth activation
+# makes grad_x V continuous (the usual choice for networks trained on an HJB residual). The activation is the
+# policy's activation_fn, SB3's own keyword; nothing else changes. Candidates, on top of the pendulum's preset
+# (GB-BNAF: keep_best_greedy, noise_greedy_every 5, hjb_weight 0.1, centre_smoothness 1e-3 with create_graph;
+# hyperparams/improved/gb_bnaf.yml):
+#   tanh: --conf-file hyperparams/improved/gb_bnaf.yml \
+#       --hyperparams "policy_kwargs:dict(net_arch=[256,128],keep_best_greedy=True,create_graph=True,activation_fn=nn.Tanh)"
+#   silu: the same with activation_fn=nn.SiLU
+# Screen: seeds 0 and 1, 1000 episodes, one core and one CSV per seed (pact_<name>_seed<N>.csv; pact_<name>.csv is
+# their concatenation), e.g.
+#   python -m sb3_bnaf.benchmark --workers 1 --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds 0 \
+#       --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams "policy_kwargs:dict(...)" \
+#       --csv benchmarks/results/improved/pact_tanh_seed0.csv --runs-dir benchmarks/runs/improved/pact_tanh_seed0
+# The rule, written and committed before any of the runs started. The preset (pcs_csm1e-3.csv) on seeds 0-1:
+# -0.2017, -0.1726 (mean -0.1872), TV 33.8, 30.0 (median 31.9); on seeds 0-4 IQM -0.187, median TV 33.8. The
+# chattering target is TV <= 35.8 (3 x the optimal 11.92).
+# * Screen (each candidate): it goes on to seeds 2-4 if its mean final greedy return (episode 1000, the deployed
+#   copy) over seeds 0-1 is above -0.1872, or at least -0.2072 (within 0.02) with both seeds' TV <= 35.8 and their
+#   median TV below 31.9.
+# * Choice (seeds 0-4): a candidate that went on becomes the pendulum's preset if its IQM over seeds 0-4 is above
+#   -0.187, or at least -0.207 with a median TV below 33.8; where both candidates pass, the one with the higher IQM.
+#   Then seeds 5-9, once (heldout_pendulum_act_seed<N>.csv).
+# Report:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_activation.yml \
+#       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_activation/PENDULUM_ACTIVATION.md
+preset:
+  csv: pcs_csm1e-3.csv
+  settings: "the pendulum's preset: hyperparams/improved/gb_bnaf.yml (ReLU)"
+tanh:
+  csv: pact_tanh.csv
+  settings: "the preset with activation_fn=nn.Tanh"
+silu:
+  csv: pact_silu.csv
+  settings: "the preset with activation_fn=nn.SiLU"
