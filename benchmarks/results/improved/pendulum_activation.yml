@@ -25,6 +25,14 @@
 # * Choice (seeds 0-4): a candidate that went on becomes the pendulum's preset if its IQM over seeds 0-4 is above
 #   -0.187, or at least -0.207 with a median TV below 33.8; where both candidates pass, the one with the higher IQM.
 #   Then seeds 5-9, once (heldout_pendulum_act_seed<N>.csv).
+# Screen result (tanh; 2026-12-22, the 2-core AMD EPYC VM (family 23 model 1, Zen 1, AVX2), one core per run,
+# about 21 minutes a run; episode 1000, the deployed copy): seed 0 -0.1528 (TV 48.9), seed 1 -0.1043 (TV 37.2; gap
+# 0.072), mean -0.1286 against the preset's -0.1872: it passes on the return and goes on to seeds 2-4 (TV above the
+# preset's 33.8, 30.0 on both seeds).
+# Amended after tanh's screen (whose progress was read while it ran) and before SiLU's runs or tanh's seeds 2-4: a
+# pendulum run takes about 21 minutes a core on this machine, so SiLU's screen runs after tanh's seeds 2-4 and does
+# not enter this choice: the choice on seeds 0-4 is tanh's alone (its rule as above), and SiLU's screen is a
+# record.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_activation.yml \
 #       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_activation/PENDULUM_ACTIVATION.md
