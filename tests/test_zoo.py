@@ -261,6 +261,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
     options = dict(
         n_steps=5,
         n_value_networks=2,
+        activation="tanh",
         centre_penalty=1e-3,
         centre_smoothness=1e-2,
         hjb_weight=0.1,
@@ -286,6 +287,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
             "squash": "clip",
             "n_value_networks": 2,
             "scale_time": True,
+            "activation_fn": th.nn.Tanh,
             "keep_best_greedy": True,
             "average_tau": 0.05,
         }
@@ -299,6 +301,9 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert (kwargs["n_steps"], kwargs["centre_penalty"], kwargs["hjb_weight"]) == (5, 1e-3, 0.1)
         model = CLASSES["bnaf"]("MlpPolicy", "sb3_bnaf/VanDerPol-v0", **kwargs)  # the sampled kwargs build a model
         assert model.n_steps == 5 and model.q_net.n_value_networks == 2 and model.hjb_weight == 0.1
+        assert isinstance(model.q_net.mlp.activation, th.nn.Tanh)
+        relu = sample_bnaf_params(_fixed(squash="clip", **{**options, "activation": "relu"}), 1, 1, {})
+        assert "activation_fn" not in relu["policy_kwargs"]  # the paper's: the policy's default
         assert model.policy.scale_time and model.q_net.observation_scale[0] == pytest.approx(1 / 11)
         assert model.model_actions == 4 and model._model_transitions.num_actions == 4
         assert model.model_states == 64 and model._model_transitions.num_states == 64
@@ -333,7 +338,7 @@ def test_a_trial_becomes_a_tuned_hyperparameter_file(tmp_path: Path) -> None:
         direction="maximize",
         storage=optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(storage)),
     )
-    params = {**_BASE_PARAMS, "squash": "clip", "create_graph": True}
+    params = {**_BASE_PARAMS, "squash": "clip", "create_graph": True, "activation": "silu"}
     distributions = {key: optuna.distributions.CategoricalDistribution([value]) for key, value in params.items()}
     for value in (-2.0, -0.5, -1.0):  # trial 1 is the best
         study.add_trial(optuna.trial.create_trial(params=params, distributions=distributions, value=value))
@@ -354,6 +359,7 @@ def test_a_trial_becomes_a_tuned_hyperparameter_file(tmp_path: Path) -> None:
     ).setup_experiment()
     assert (model.lr_schedule(1.0), model.batch_size, model.learning_starts, model.tau) == (5e-4, 64, 64, 0.02)
     assert (model.policy.net_arch, model.policy.squash, model.policy.create_graph) == ([256, 128], "clip", True)
+    assert "activation_fn=nn.SiLU" in text and isinstance(model.q_net.mlp.activation, th.nn.SiLU)
     assert model.action_noise.decay_episodes == 20  # the trial's fraction 0.5 of the entry's 40 episodes
     assert yaml.safe_load(text)["sb3_bnaf/VanDerPol-v0"]["n_timesteps"] == 40 * 110
 

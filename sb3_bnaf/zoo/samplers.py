@@ -7,6 +7,7 @@ from typing import Any
 import optuna
 import yaml
 from rl_zoo3.utils import linear_schedule
+from torch import nn
 
 from sb3_bnaf.zoo.config import (
     DECAY_KEYS,
@@ -28,6 +29,10 @@ _search_options: bool = False
 
 _search_with_problem: bool = False
 
+#: The hidden layers' activations the samplers search, by the name Optuna stores (the paper's ReLU first). A smooth one
+#: makes grad_x V continuous: GB-BNAF's centre 1/2 r^-1 g^T grad_x V then has no jumps between ReLU's linear regions.
+ACTIVATIONS: dict[str, type[nn.Module]] = {"relu": nn.ReLU, "tanh": nn.Tanh, "silu": nn.SiLU}
+
 
 # ======================================================================================= samplers
 def set_tuning_budget(episodes: int | None) -> None:
@@ -40,7 +45,7 @@ def set_search_options(enabled: bool, has_problem: bool = True) -> None:
     """Whether the samplers also search the options beyond the paper (off: the paper's settings only).
 
     :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty``, ``centre_smoothness``,
-        ``average_tau``, ``hjb_weight``,
+        ``average_tau``, ``hjb_weight``, ``activation`` (the hidden layers', :data:`ACTIVATIONS`),
         ``scale_time``, ``model_actions``, ``model_states``, ``target_value_max``, ``noise_greedy_every`` (with
         ``keep_best_greedy`` where it is not 0) and ``lr_schedule`` (the learning rate constant or decaying linearly to 0).
     :param has_problem: whether the environment exposes its problem (``hjb_weight``, ``scale_time``,
@@ -57,6 +62,7 @@ def _suggest_options(trial: optuna.Trial, params: dict[str, Any], free_centre: b
         return
     params["n_steps"] = trial.suggest_categorical("n_steps", [1, 3, 5])
     params["n_value_networks"] = trial.suggest_categorical("n_value_networks", [1, 2])
+    params["activation"] = trial.suggest_categorical("activation", list(ACTIVATIONS))
     # The penalty acts on a centre that may leave U, and GB-BNAF's only with the loss through grad_x V.
     if free_centre and params.get("create_graph", True):
         params["centre_penalty"] = trial.suggest_categorical("centre_penalty", [0.0, 1e-3, 1e-2])
@@ -97,8 +103,8 @@ def _suggest_common(trial: optuna.Trial) -> dict[str, Any]:
 def convert_naf_params(params: dict[str, Any]) -> dict[str, Any]:
     """Optuna's stored parameters -> hyperparameter-file entries (``HYPERPARAMS_CONVERTER``).
 
-    The network is ``depth`` ReLU layers, the first ``width`` wide and each next one half as wide
-    (so width 256, depth 2 is the paper's 256-128); ``learning_starts`` follows the batch size
+    The network is ``depth`` layers (ReLU, or the sampled ``activation``), the first ``width`` wide and each next one
+    half as wide (so width 256, depth 2 is the paper's 256-128); ``learning_starts`` follows the batch size
     (training starts when the buffer holds one batch, as in the authors' runs).
     """
     params = dict(params)
@@ -107,6 +113,9 @@ def convert_naf_params(params: dict[str, Any]) -> dict[str, Any]:
     for key in ("squash", "create_graph", "n_value_networks", "scale_time"):
         if key in params:
             policy_kwargs[key] = params.pop(key)
+    activation = params.pop("activation", "relu")
+    if activation != "relu":  # ReLU: the paper's (the policy's default)
+        policy_kwargs["activation_fn"] = ACTIVATIONS[activation]
     if params.pop("keep_best_greedy", False):  # False: the paper's (no kept copy)
         policy_kwargs["keep_best_greedy"] = True
     average_tau = params.pop("average_tau", 0.0)
@@ -194,6 +203,13 @@ def load_study(storage: str, study_name: str) -> optuna.Study:
     return optuna.load_study(study_name=study_name, storage=storage)
 
 
+def _python_text(value: Any) -> str:
+    """A policy keyword's value as the Zoo evaluates a file's ``policy_kwargs`` (an activation as ``nn.<name>``)."""
+    if isinstance(value, type) and issubclass(value, nn.Module):
+        return f"nn.{value.__name__}"
+    return repr(value)
+
+
 def trial_entry(study: optuna.Study, algo: str, env_id: str, episodes: int, trial_id: int | None = None) -> str:
     """A trial's settings as the YAML entry of a hyperparameter file (``hyperparams/tuned/``).
 
@@ -216,7 +232,7 @@ def trial_entry(study: optuna.Study, algo: str, env_id: str, episodes: int, tria
         raise ValueError(f"trial {trial.number} of {study.study_name!r} is {trial.state.name}, not COMPLETE")
     entry = dict(file_entries(hyperparams_file(algo))[env_id])
     converted = convert_naf_params(trial.params)
-    policy_kwargs = ", ".join(f"{key}={value!r}" for key, value in converted.pop("policy_kwargs").items())
+    policy_kwargs = ", ".join(f"{key}={_python_text(value)}" for key, value in converted.pop("policy_kwargs").items())
     entry.pop("noise_decay_episodes", None)  # replaced by the trial's fraction
     entry.update(converted, policy_kwargs=f"dict({policy_kwargs})")
     entry["n_timesteps"] = int(episodes) * episode_length(env_id)
