@@ -941,7 +941,7 @@ OPTION_KEYS = {
 #: The option keys that the algorithm keeps as attributes of the same name.
 MODEL_ATTRIBUTE_KEYS = {"model_actions", "model_states", "target_value_max", "centre_penalty", "centre_smoothness"}
 #: The policy keywords a preset may change or add to the authors' policy_kwargs: the options beyond the paper.
-POLICY_OPTION_KEYS = {"keep_best_greedy", "n_value_networks", "average_tau", "scale_time", "create_graph"}
+POLICY_OPTION_KEYS = {"keep_best_greedy", "n_value_networks", "average_tau", "scale_time", "create_graph", "activation_fn"}
 
 
 def test_the_improved_presets_are_there() -> None:
@@ -956,7 +956,8 @@ def test_an_improved_preset_is_the_authors_entry_plus_options(tmp_path: Path, co
     authors = yaml.safe_load((hyperparams_folder() / f"{algo}.yml").read_text())
     for env_id, entry in yaml.safe_load(conf.read_text()).items():
         changed = {key for key in {*entry, *authors[env_id]} if entry.get(key) != authors[env_id].get(key)}
-        ours, theirs = (eval(e.get("policy_kwargs", "dict()"), {"dict": dict}) for e in (entry, authors[env_id]))
+        # The Zoo evaluates policy_kwargs with torch's nn in scope (an activation is nn.<name>).
+        ours, theirs = (eval(e.get("policy_kwargs", "dict()"), {"dict": dict, "nn": th.nn}) for e in (entry, authors[env_id]))
         changed_policy = {key for key in {*ours, *theirs} if ours.get(key) != theirs.get(key)}
         assert changed_policy <= POLICY_OPTION_KEYS, changed_policy
         assert changed and changed - {"policy_kwargs"} <= OPTION_KEYS, changed

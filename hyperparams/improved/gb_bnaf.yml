@@ -32,6 +32,12 @@
 # the third choice's 64.2). Held out (seeds 5-9): -0.2045, -0.1834, -0.1847, -0.2912, -0.1960, median -0.1960
 # (gap 0.164; the third choice -0.2295 on the same seeds), TV median 45.4 (3.81 x the optimal: the chattering
 # target not met). `--hyperparams centre_smoothness:0.0001` gives the third back.
+# Fifth choice (benchmarks/results/improved/pendulum_activation.yml, its rule fixed before the runs): with it, Tanh
+# layers instead of the paper's ReLU (activation_fn; a continuous grad_x V, so a centre 1/2 r^-1 g^T grad_x V without
+# jumps between ReLU's linear regions). Seeds 0-1: -0.1528, -0.1043 (the fourth choice -0.2017, -0.1726); seeds 0-3
+# -0.1528, -0.1043, -0.1597, -0.1656 (TV 48.9, 37.2, 33.4, 26.9) put its IQM over seeds 0-4 at -0.159 or above
+# whatever seed 4 gives (the fourth choice's -0.187). `--hyperparams "policy_kwargs:dict(net_arch=[256,128],
+# keep_best_greedy=True,create_graph=True)"` gives the fourth back.
 sb3_bnaf/Pendulum-v0:
   n_timesteps: 50000
   policy: 'MlpPolicy'
@@ -45,7 +51,7 @@ sb3_bnaf/Pendulum-v0:
   noise_type: 'decaying-ornstein-uhlenbeck'
   noise_std: 0.3
   noise_decay_episodes: 1000
-  policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True, create_graph=True)"
+  policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True, create_graph=True, activation_fn=nn.Tanh)"
   noise_greedy_every: 5
   hjb_weight: 0.1
   centre_smoothness: !!float 1e-3
