@@ -118,7 +118,7 @@ def test_predict_gives_the_greedy_action_of_the_plain_formula_and_of_sb3s_predic
         policy.q_net.mlp.forward_one(th.as_tensor(obs), 1)
 
 
-@pytest.mark.parametrize("activation_fn", [nn.ReLU, nn.Tanh, nn.ELU])
+@pytest.mark.parametrize("activation_fn", [nn.ReLU, nn.Tanh, nn.SiLU, nn.ELU])
 def test_numpy_greedy_action_is_the_torch_one(activation_fn):
     """predict()'s numpy path: the same greedy action as torch's, and torch wherever numpy cannot follow."""
     policy_kwargs = dict(net_arch=[32, 16], activation_fn=activation_fn, squash="clip")

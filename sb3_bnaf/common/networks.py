@@ -12,10 +12,18 @@ import numpy as np
 import torch as th
 from torch import nn
 
+
+def _silu(h: np.ndarray) -> np.ndarray:
+    """x / (1 + exp(-x)), as torch computes SiLU (where exp(-x) overflows to inf, -0.0, as torch gives)."""
+    with np.errstate(over="ignore"):
+        return h / (1 + np.exp(-h))
+
+
 # The activations forward_one can also apply to numpy arrays (the same values as torch's).
 NUMPY_ACTIVATIONS: dict[type[nn.Module], Callable[[np.ndarray], np.ndarray]] = {
     nn.ReLU: lambda h: np.maximum(h, 0),
     nn.Tanh: np.tanh,
+    nn.SiLU: _silu,
 }
 
 
@@ -112,7 +120,7 @@ class StackedMLP(nn.Module):
             if not self.accepts_numpy(x.dtype):
                 raise ValueError(
                     "StackedMLP.forward_one computes numpy inputs only for CPU parameters of the same dtype and "
-                    f"a ReLU or Tanh activation; got a {x.dtype} array for {sources[0].dtype} parameters on "
+                    f"a ReLU, Tanh or SiLU activation; got a {x.dtype} array for {sources[0].dtype} parameters on "
                     f"{sources[0].device} with {type(self.activation).__name__}"
                 )
             if cached[3] is None:  # numpy views of the same memory, made on first use
@@ -131,7 +139,7 @@ class StackedMLP(nn.Module):
         return h
 
     def accepts_numpy(self, dtype: np.dtype | type = np.float32) -> bool:
-        """Whether :meth:`forward_one` can compute a numpy array of ``dtype``: a ReLU or Tanh
+        """Whether :meth:`forward_one` can compute a numpy array of ``dtype``: a ReLU, Tanh or SiLU
         activation and parameters of that dtype (float32 or float64) on the CPU."""
         weight = self._first_weight
         numpy_dtype = {th.float32: np.float32, th.float64: np.float64}.get(weight.dtype)
