@@ -60,7 +60,12 @@
 # (heldout_pendulum_csm1e-3_seed<N>.csv, concatenated):
 #   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
 #                                                                                     (heldout_pendulum_csm1e-3)
-# It is the pendulum's preset now (`preset: true`); pendulum_csm stays as the record.
+# It was the pendulum's preset then; pendulum_csm stays as the record.
+# The pendulum's fifth choice (pendulum_activation.yml: Tanh layers on its preset), run once after the choice
+# (2026-12-22 thirteenth session), one seed per core and CSV (heldout_pendulum_act_seed<N>.csv, concatenated):
+#   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
+#                                                                                     (heldout_pendulum_act)
+# It is the pendulum's preset now (`preset: true`); pendulum_csm1e-3 stays as the record.
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
@@ -146,5 +151,8 @@ pendulum_csm:
   settings: "the third pendulum preset (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1, create_graph=True, centre_smoothness: 0.0001)"
 pendulum_csm1e-3:
   csv: heldout_pendulum_csm1e-3.csv
-  settings: "hyperparams/improved/gb_bnaf.yml (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1, create_graph=True, centre_smoothness: 0.001)"
+  settings: "the fourth pendulum preset (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1, create_graph=True, centre_smoothness: 0.001)"
+pendulum_act:
+  csv: heldout_pendulum_act.csv
+  settings: "hyperparams/improved/gb_bnaf.yml (the fourth preset with activation_fn=nn.Tanh)"
   preset: true

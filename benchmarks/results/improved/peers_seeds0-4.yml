@@ -20,7 +20,8 @@
 # P(the preset beats SAC) 0.64); SAC on the target problem -3.348, -6.724, -3.717, -3.566, -1.219, median -3.566 (the
 # preset: median -1.024; P 0.92). With these every peer has run on seeds 0-4 on all four problems.
 # Since the pendulum's fourth choice (2026-12-22 twelfth session, pendulum_csm1e-3.yml) the pendulum's preset here is
-# pcs_csm1e-3.csv (seeds 0-4); the third preset's CSV stays as the record.
+# pcs_csm1e-3.csv (seeds 0-4); the third preset's CSV stays as the record. Since the fifth (2026-12-22 thirteenth
+# session, pendulum_activation.yml) it is pact_tanh.csv; the fourth's stays as the record.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/peers_seeds0-4.yml --seeds 0,1,2,3,4 \
 #       --only gb_bnaf:sb3_bnaf/Pendulum-v0,ddpg:sb3_bnaf/Pendulum-v0,td3:sb3_bnaf/Pendulum-v0,sac:sb3_bnaf/Pendulum-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0,bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,td3:sb3_bnaf/VanDerPol-v0,sac:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/TargetProblem-v0,ddpg:sb3_bnaf/TargetProblem-v0,td3:sb3_bnaf/TargetProblem-v0,sac:sb3_bnaf/TargetProblem-v0 \
@@ -30,7 +31,10 @@ pendulum_csm:
   settings: "the third pendulum preset, centre_smoothness 1e-4 (its choice's seeds)"
 pendulum_csm1e-3:
   csv: pcs_csm1e-3.csv
-  settings: "the pendulum preset, hyperparams/improved/gb_bnaf.yml (the fourth, centre_smoothness 1e-3; its choice's seeds)"
+  settings: "the fourth pendulum preset, centre_smoothness 1e-3 (its choice's seeds)"
+pendulum_act:
+  csv: pact_tanh.csv
+  settings: "the pendulum preset, hyperparams/improved/gb_bnaf.yml (the fifth, Tanh layers; its choice's seeds)"
   preset: true
 paper:
   csv: ../paper.csv

@@ -33,6 +33,13 @@
 # pendulum run takes about 21 minutes a core on this machine, so SiLU's screen runs after tanh's seeds 2-4 and does
 # not enter this choice: the choice on seeds 0-4 is tanh's alone (its rule as above), and SiLU's screen is a
 # record.
+# The choice (tanh, seeds 0-4, episode 1000, the deployed copy): -0.1528, -0.1043, -0.1597 (TV 33.4), -0.1656 (TV
+# 26.9), -0.1535 (TV 43.1); IQM -0.1553 (the preset's -0.187), median -0.1535, median TV 37.2 (the preset's 33.8):
+# the return rule passes, and Tanh layers are the pendulum's preset (hyperparams/improved/gb_bnaf.yml). Seeds 0-3
+# had decided it (the IQM at -0.159 or above whatever seed 4 gave), so seeds 5-9 were queued after seed 3, with
+# seed 4 still running (heldout_pendulum_act_seed<N>.csv; heldout.yml's pendulum_act).
+# SiLU's screen did not run in this session: one run started and was stopped after a minute, for the held-out
+# seeds; its entry is left out below until it runs.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_activation.yml \
 #       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_activation/PENDULUM_ACTIVATION.md
@@ -42,6 +49,3 @@ preset:
 tanh:
   csv: pact_tanh.csv
   settings: "the preset with activation_fn=nn.Tanh"
-silu:
-  csv: pact_silu.csv
-  settings: "the preset with activation_fn=nn.SiLU"
