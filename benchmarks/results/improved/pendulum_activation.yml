@@ -45,7 +45,7 @@
 #       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_activation/PENDULUM_ACTIVATION.md
 preset:
   csv: pcs_csm1e-3.csv
-  settings: "the pendulum's preset: hyperparams/improved/gb_bnaf.yml (ReLU)"
+  settings: "the fourth pendulum preset (ReLU; hyperparams/improved/gb_bnaf.yml before this choice)"
 tanh:
   csv: pact_tanh.csv
   settings: "the preset with activation_fn=nn.Tanh"
