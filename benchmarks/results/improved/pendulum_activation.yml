@@ -40,6 +40,10 @@
 # seed 4 still running (heldout_pendulum_act_seed<N>.csv; heldout.yml's pendulum_act).
 # SiLU's screen did not run in this session: one run started and was stopped after a minute, for the held-out
 # seeds; its entry is left out below until it runs.
+# Held out (seeds 5-9, run once, heldout.yml's pendulum_act; the same machine and form): -0.1667 (TV 36.3), -0.1303
+# (48.0), -0.1504 (66.7), -0.1574 (40.9), -0.1364 (44.0); median -0.1504 (gap 0.118, target 0.10), IQM -0.148, TV
+# median 44.0 (3.69 x the optimal). The fourth preset on the same seeds: -0.2045, -0.1834, -0.1847, -0.2912, -0.1960
+# (median -0.1960): better on every seed; the chattering target still not met.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_activation.yml \
 #       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_activation/PENDULUM_ACTIVATION.md

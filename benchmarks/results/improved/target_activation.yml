@@ -17,6 +17,10 @@
 #   copy) over seeds 0-1 is above -0.637.
 # * Choice (seeds 0-4): a candidate that went on becomes the target problem's preset if its IQM over seeds 0-4 is
 #   above -1.166; where both pass, the one with the higher IQM. Then seeds 5-9, once.
+# Not run yet (2026-12-22 thirteenth session): both Tanh runs started after the pendulum's held-out seeds and were
+# stopped at episodes 257 and 233 of 1000 for the session's closing work. Their partial rows (seed 0 -10.79 at episode
+# 240, seed 1 -2.77 at 220; early, and far from a final return) were read when they were stopped and not kept; the
+# screen, as written above, is still to run from the start.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/target_activation.yml \
 #       --seeds 0,1,2,3,4 --only naf:sb3_bnaf/TargetProblem-v0 --out docs/benchmark/screening/target_activation/TARGET_ACTIVATION.md
