@@ -38,7 +38,7 @@
 # -0.1528, -0.1043, -0.1597, -0.1656 (TV 48.9, 37.2, 33.4, 26.9) put its IQM over seeds 0-4 at -0.159 or above
 # whatever seed 4 gives (the fourth choice's -0.187); seed 4 -0.1535, IQM over seeds 0-4 -0.1553, median TV 37.2.
 # Held out (seeds 5-9): -0.1667, -0.1303, -0.1504, -0.1574, -0.1364, median -0.1504 (gap 0.118; the fourth choice
-# -0.1960 on the same seeds, worse on every seed), TV median 44.0 (3.69 x the optimal: the chattering target not met).
+# -0.1960 on the same seeds, worse on every seed), TV median 44.0 (3.70 x the optimal: the chattering target not met).
 # `--hyperparams "policy_kwargs:dict(net_arch=[256,128],keep_best_greedy=True,create_graph=True)"` gives the fourth
 # back.
 sb3_bnaf/Pendulum-v0:

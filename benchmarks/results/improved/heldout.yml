@@ -65,7 +65,7 @@
 # (2026-12-22 thirteenth session), one seed per core and CSV (heldout_pendulum_act_seed<N>.csv, concatenated):
 #   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
 #                                                                                     (heldout_pendulum_act)
-# Result: -0.1667, -0.1303, -0.1504, -0.1574, -0.1364 (median -0.1504, gap 0.118; TV median 44.0, 3.69 x the optimal).
+# Result: -0.1667, -0.1303, -0.1504, -0.1574, -0.1364 (median -0.1504, gap 0.118; TV median 44.0, 3.70 x the optimal).
 # It is the pendulum's preset now (`preset: true`); pendulum_csm1e-3 stays as the record.
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):

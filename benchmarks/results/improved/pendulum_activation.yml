@@ -42,7 +42,7 @@
 # seeds; its entry is left out below until it runs.
 # Held out (seeds 5-9, run once, heldout.yml's pendulum_act; the same machine and form): -0.1667 (TV 36.3), -0.1303
 # (48.0), -0.1504 (66.7), -0.1574 (40.9), -0.1364 (44.0); median -0.1504 (gap 0.118, target 0.10), IQM -0.148, TV
-# median 44.0 (3.69 x the optimal). The fourth preset on the same seeds: -0.2045, -0.1834, -0.1847, -0.2912, -0.1960
+# median 44.0 (3.70 x the optimal). The fourth preset on the same seeds: -0.2045, -0.1834, -0.1847, -0.2912, -0.1960
 # (median -0.1960): better on every seed; the chattering target still not met.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_activation.yml \
