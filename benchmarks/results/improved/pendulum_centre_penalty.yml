@@ -1,0 +1,35 @@
+# The pendulum: the centre kept near U on top of the fifth preset (issue #17, 2026-12-22 fourteenth session).
+# The fifth preset (GB-BNAF: keep_best_greedy, noise_greedy_every 5, hjb_weight 0.1, centre_smoothness 1e-3 with
+# create_graph, Tanh layers; hyperparams/improved/gb_bnaf.yml) misses the pendulum's targets held out (gap 0.118
+# against 0.10, TV 3.70 x the optimal against 3). Where its return goes (benchmarks/inspect_run.py on held-out seed
+# 5, 2026-12-22): the deployed copy's greedy control is at a bound on 60 % of the steps, its control cost is 0.147
+# (the optimal control's 0.032, never at a bound), its terminal reward -0.020. So the control cost alone is most of
+# the gap. GB-BNAF's centre is 1/2 r^-1 g^T grad_x V = 150 dV/dx2 on the pendulum (r = 0.01, g = (0, 3)): a greedy
+# control inside U = [-2, 2] needs |dV/dx2| <= 0.0133, and the online network's centre lies a median 2.4 half-ranges
+# outside U (at most 36) on its own greedy trajectory. centre_penalty (OPTIONS.md) adds
+# lambda * mean sum_j max(0, |mu~_j - c_j| / s_j - 1)^2; with GB-BNAF it reaches V's weights through grad_x V
+# (create_graph, which the preset has). It was screened once on the pendulum, at 0.01 on the authors' settings with
+# ReLU (-2.772; create_graph alone there -2.550). 0.01 is the weight at which centre_smoothness, a term of the same
+# units (squared half-ranges of U), failed on this preset's ReLU form (-2.279), where 1e-4 and 1e-3 worked; so the
+# weights here are those two. Candidates:
+#   cp1e-3: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_penalty:0.001
+#   cp1e-4: the same with centre_penalty:0.0001; it runs only if cp1e-3 fails its screen (one candidate at a time:
+#           a pendulum run takes about 21 minutes a core on this 2-core VM)
+# Screen: seeds 0 and 1, 1000 episodes, one core and one CSV per seed (pcp_<name>_seed<N>.csv; pcp_<name>.csv is their
+# concatenation), e.g.
+#   python -m sb3_bnaf.benchmark --workers 1 --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds 0 \
+#       --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_penalty:0.001 \
+#       --csv benchmarks/results/improved/pcp_cp1e-3_seed0.csv --runs-dir benchmarks/runs/improved/pcp_cp1e-3_seed0
+# The rule, written and committed before any of the runs started. The fifth preset (pact_tanh.csv) on seeds 0-1:
+# -0.1528, -0.1043 (mean -0.1286), TV 48.9, 37.2; on seeds 0-4 IQM -0.1553, median TV 37.2. The chattering target is
+# TV <= 35.8 (3 x the optimal 11.92).
+# * Screen: the candidate goes on to seeds 2-4 if its mean final greedy return (episode 1000, the deployed copy)
+#   over seeds 0-1 is above -0.1286, or at least -0.1486 (within 0.02) with both seeds' TV <= 35.8.
+# * Choice (seeds 0-4): a candidate that went on becomes the pendulum's preset if its IQM over seeds 0-4 is above
+#   -0.1553, or at least -0.1753 with a median TV <= 35.8. Then seeds 5-9, once (heldout_pendulum_cp_seed<N>.csv).
+# Report:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_centre_penalty.yml \
+#       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_centre_penalty/PENDULUM_CENTRE_PENALTY.md
+preset:
+  csv: pact_tanh.csv
+  settings: "the fifth pendulum preset (Tanh; hyperparams/improved/gb_bnaf.yml)"
