@@ -60,8 +60,9 @@ test-oldest-torch: install-oldest-torch
 lint: install
 	$(PY) -m ruff check sb3_bnaf tests benchmarks examples
 
+# --durations: the slowest tests of each run are in CI's output, for the 15-minute budget.
 test: lint
-	$(PY) -m pytest -q -n $(TEST_WORKERS)
+	$(PY) -m pytest -q -n $(TEST_WORKERS) --durations=15
 
 train: install
 	$(PY) -m sb3_bnaf.main_job
