@@ -27,9 +27,18 @@
 #   over seeds 0-1 is above -0.1286, or at least -0.1486 (within 0.02) with both seeds' TV <= 35.8.
 # * Choice (seeds 0-4): a candidate that went on becomes the pendulum's preset if its IQM over seeds 0-4 is above
 #   -0.1553, or at least -0.1753 with a median TV <= 35.8. Then seeds 5-9, once (heldout_pendulum_cp_seed<N>.csv).
+# Screen result (cp1e-3; 2026-12-22, the 2-core AMD EPYC VM (family 23 model 1, Zen 1, AVX2), one core per run,
+# about 19 minutes a run; episode 1000, the deployed copy): seed 0 -0.1903 (TV 21.1), seed 1 -1.2473 (TV 9.2), mean
+# -0.7188 against -0.1286: it fails. inspect_run.py: the centre does stay nearer U (online network, max 3.1 and 2.3
+# half-ranges, median 0.67 and 0.04; the preset's 5.0 and 2.6, median 0.83 and 0.32), but seed 1's deployed copy never
+# brings the pendulum up (terminal reward -1.176, control cost 0.071), and seed 0's pays more for control than the
+# preset's (0.128 against 0.130 with a terminal reward of -0.062 against -0.023). cp1e-4's screen runs next.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_centre_penalty.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_centre_penalty/PENDULUM_CENTRE_PENALTY.md
 preset:
   csv: pact_tanh.csv
   settings: "the fifth pendulum preset (Tanh; hyperparams/improved/gb_bnaf.yml)"
+cp1e-3:
+  csv: pcp_cp1e-3.csv
+  settings: "the preset with centre_penalty: 0.001"
