@@ -31,8 +31,9 @@
 # about 19 minutes a run; episode 1000, the deployed copy): seed 0 -0.1903 (TV 21.1), seed 1 -1.2473 (TV 9.2), mean
 # -0.7188 against -0.1286: it fails. inspect_run.py: the centre does stay nearer U (online network, max 3.1 and 2.3
 # half-ranges, median 0.67 and 0.04; the preset's 5.0 and 2.6, median 0.83 and 0.32), but seed 1's deployed copy never
-# brings the pendulum up (terminal reward -1.176, control cost 0.071), and seed 0's pays more for control than the
-# preset's (0.128 against 0.130 with a terminal reward of -0.062 against -0.023). cp1e-4's screen runs next.
+# brings the pendulum up (terminal reward -1.176, control cost 0.071), and seed 0's pays about as much for control as
+# the preset's (0.128 against 0.130) and ends farther from the top (terminal reward -0.062 against -0.023). cp1e-4's
+# screen runs next.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_centre_penalty.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_centre_penalty/PENDULUM_CENTRE_PENALTY.md
