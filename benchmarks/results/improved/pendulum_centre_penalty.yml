@@ -34,6 +34,11 @@
 # brings the pendulum up (terminal reward -1.176, control cost 0.071), and seed 0's pays about as much for control as
 # the preset's (0.128 against 0.130) and ends farther from the top (terminal reward -0.062 against -0.023). cp1e-4's
 # screen runs next.
+# Screen result (cp1e-4; the same machine and form): seed 0 -0.1733 (TV 31.1), seed 1 -0.1286 (TV 13.5, 1.14 x the
+# optimal), mean -0.1509 against -0.1286; both TVs are <= 35.8, but the mean is 0.0023 below -0.1486: it fails (by
+# the rule as written; its TV median, 22.3, is half the preset's 43.1 on these seeds). inspect_run.py: the deployed
+# copies at a bound on 52 % and 30 % of the steps (the preset's 26 % and 12 %), control cost 0.159 and 0.100,
+# terminal reward -0.014 and -0.029. Neither weight goes on; the pendulum's preset stays the fifth.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_centre_penalty.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_centre_penalty/PENDULUM_CENTRE_PENALTY.md
@@ -43,3 +48,6 @@ preset:
 cp1e-3:
   csv: pcp_cp1e-3.csv
   settings: "the preset with centre_penalty: 0.001"
+cp1e-4:
+  csv: pcp_cp1e-4.csv
+  settings: "the preset with centre_penalty: 0.0001"
