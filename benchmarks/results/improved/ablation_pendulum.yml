@@ -1,0 +1,39 @@
+# The ablation of issue #17 on GB-BNAF / pendulum (the family's best there), seeds 0 and 1: each option of the fifth
+# preset (hyperparams/improved/gb_bnaf.yml) alone on the authors' settings (hyperparams/gb_bnaf.yml), the presets that
+# added them one at a time, and all four together (the fifth preset). keep_best_greedy needs the quiet episodes of
+# noise_greedy_every: 5, so the two are one option here; centre_smoothness reaches GB-BNAF's V only with
+# create_graph=True, so the two are one option too. The three runs not made before (2026-12-22 fourteenth session,
+# the 2-core AMD EPYC VM, family 23 model 1, Zen 1, AVX2; one core per run), each with --seeds 0 and --seeds 1:
+#   python -m sb3_bnaf.benchmark --workers 1 --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N \
+#       --hyperparams hjb_weight:0.1 \
+#       --csv benchmarks/results/improved/pabl_hjb0.1_seedN.csv --runs-dir benchmarks/runs/improved/pabl_hjb0.1_seedN
+#   the same with --hyperparams centre_smoothness:0.001 "policy_kwargs:dict(net_arch=[256,128],create_graph=True)"
+#       (pabl_csm1e-3_seedN.csv)
+#   the same with --hyperparams "policy_kwargs:dict(net_arch=[256,128],activation_fn=nn.Tanh)" (pabl_tanh_seedN.csv)
+# (pabl_<name>.csv: seeds 0-1 concatenated). Report:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/ablation_pendulum.yml --seeds 0,1 \
+#       --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/improved/ablation_pendulum/ABLATION_PENDULUM.md
+paper:
+  csv: ../paper.csv
+  settings: "the authors' (hyperparams/gb_bnaf.yml)"
+select:
+  csv: select_pendulum.csv
+  settings: "keep_best_greedy (with noise_greedy_every: 5) alone (the first preset)"
+hjb_alone:
+  csv: pabl_hjb0.1.csv
+  settings: "hjb_weight: 0.1 alone"
+csm_alone:
+  csv: pabl_csm1e-3.csv
+  settings: "centre_smoothness: 0.001 (with create_graph=True) alone"
+tanh_alone:
+  csv: pabl_tanh.csv
+  settings: "activation_fn=nn.Tanh alone"
+select_hjb:
+  csv: pc_hjb0.1.csv
+  settings: "keep_best_greedy and hjb_weight: 0.1 (the second preset)"
+select_hjb_csm:
+  csv: pcs_csm1e-3.csv
+  settings: "keep_best_greedy, hjb_weight: 0.1 and centre_smoothness: 0.001 (the fourth preset)"
+all_four:
+  csv: pact_tanh.csv
+  settings: "keep_best_greedy, hjb_weight: 0.1, centre_smoothness: 0.001 and Tanh (the fifth preset)"

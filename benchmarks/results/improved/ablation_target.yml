@@ -1,0 +1,23 @@
+# The ablation of issue #17 on NAF / the target problem (the family's best there), seeds 0 and 1: the authors'
+# settings (hyperparams/naf.yml), each option of the second preset (hyperparams/improved/naf.yml) alone, and both.
+# keep_best_greedy needs the quiet episodes of noise_greedy_every: 5, so the two are one option here. The run not
+# made before (2026-12-22 fourteenth session, the 2-core AMD EPYC VM, family 23 model 1, Zen 1, AVX2; one core per
+# run), with --seeds 0 and --seeds 1:
+#   python -m sb3_bnaf.benchmark --workers 1 --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds N --torch-compile \
+#       --hyperparams model_actions:1 \
+#       --csv benchmarks/results/improved/tabl_ma1_seedN.csv --runs-dir benchmarks/runs/improved/tabl_ma1_seedN
+# (tabl_ma1.csv: seeds 0-1 concatenated). Report:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/ablation_target.yml --seeds 0,1 \
+#       --only naf:sb3_bnaf/TargetProblem-v0 --out docs/benchmark/improved/ablation_target/ABLATION_TARGET.md
+paper:
+  csv: ../paper.csv
+  settings: "the authors' (hyperparams/naf.yml)"
+select:
+  csv: select_target.csv
+  settings: "keep_best_greedy (with noise_greedy_every: 5) alone (the first preset)"
+ma1_alone:
+  csv: tabl_ma1.csv
+  settings: "model_actions: 1 alone"
+both:
+  csv: tma_ma1.csv
+  settings: "keep_best_greedy and model_actions: 1 (the second preset)"
