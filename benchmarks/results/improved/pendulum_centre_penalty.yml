@@ -5,8 +5,8 @@
 # 5, 2026-12-22): the deployed copy's greedy control is at a bound on 60 % of the steps, its control cost is 0.147
 # (the optimal control's 0.032, never at a bound), its terminal reward -0.020. So the control cost alone is most of
 # the gap. GB-BNAF's centre is 1/2 r^-1 g^T grad_x V = 150 dV/dx2 on the pendulum (r = 0.01, g = (0, 3)): a greedy
-# control inside U = [-2, 2] needs |dV/dx2| <= 0.0133, and the online network's centre lies a median 2.4 half-ranges
-# outside U (at most 36) on its own greedy trajectory. centre_penalty (OPTIONS.md) adds
+# control inside U = [-2, 2] needs |dV/dx2| <= 0.0133, and on the online network's own greedy episode its centre's
+# |mu~ - c| / s has a median of 2.4 (U's edge is 1) and reaches 36. centre_penalty (OPTIONS.md) adds
 # lambda * mean sum_j max(0, |mu~_j - c_j| / s_j - 1)^2; with GB-BNAF it reaches V's weights through grad_x V
 # (create_graph, which the preset has). It was screened once on the pendulum, at 0.01 on the authors' settings with
 # ReLU (-2.772; create_graph alone there -2.550). 0.01 is the weight at which centre_smoothness, a term of the same
@@ -29,8 +29,8 @@
 #   -0.1553, or at least -0.1753 with a median TV <= 35.8. Then seeds 5-9, once (heldout_pendulum_cp_seed<N>.csv).
 # Screen result (cp1e-3; 2026-12-22, the 2-core AMD EPYC VM (family 23 model 1, Zen 1, AVX2), one core per run,
 # about 19 minutes a run; episode 1000, the deployed copy): seed 0 -0.1903 (TV 21.1), seed 1 -1.2473 (TV 9.2), mean
-# -0.7188 against -0.1286: it fails. inspect_run.py: the centre does stay nearer U (online network, max 3.1 and 2.3
-# half-ranges, median 0.67 and 0.04; the preset's 5.0 and 2.6, median 0.83 and 0.32), but seed 1's deployed copy never
+# -0.7188 against -0.1286: it fails. inspect_run.py: the centre does stay nearer U (the online network's greedy
+# episode, |mu~ - c| / s at most 3.1 and 2.3, median 0.67 and 0.04; the preset's 5.0 and 2.6, median 0.83 and 0.32), but seed 1's deployed copy never
 # brings the pendulum up (terminal reward -1.176, control cost 0.071), and seed 0's pays about as much for control as
 # the preset's (0.128 against 0.130) and ends farther from the top (terminal reward -0.062 against -0.023). cp1e-4's
 # screen runs next.
