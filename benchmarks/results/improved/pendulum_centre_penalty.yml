@@ -15,6 +15,12 @@
 #   cp1e-3: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_penalty:0.001
 #   cp1e-4: the same with centre_penalty:0.0001; it runs only if cp1e-3 fails its screen (one candidate at a time:
 #           a pendulum run takes about 21 minutes a core on this 2-core VM)
+# A departure from the protocol, said here (written after the screens): the diagnostic above read a held-out seed's
+# model (seed 5, run once in the thirteenth session), so a held-out seed informed which candidate was screened; the
+# screens and the rule read seeds 0-1 only. The same picture is on seeds 0-1 (the preset's pact_tanh seeds 0 and 1,
+# inspect_run.py, read after the screens): the deployed control at a bound on 26 % and 12 % of the steps, control
+# cost 0.130 and 0.090 (the optimal 0.032), terminal reward -0.023 and -0.014. Neither weight was chosen, so no
+# held-out figure rests on it.
 # Screen: seeds 0 and 1, 1000 episodes, one core and one CSV per seed (pcp_<name>_seed<N>.csv; pcp_<name>.csv is their
 # concatenation), e.g.
 #   python -m sb3_bnaf.benchmark --workers 1 --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds 0 \
