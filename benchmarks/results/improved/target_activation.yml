@@ -21,6 +21,11 @@
 # stopped at episodes 257 and 233 of 1000 for the session's closing work. Their partial rows (seed 0 -10.79 at episode
 # 240, seed 1 -2.77 at 220; early, and far from a final return) were read when they were stopped and not kept; the
 # screen, as written above, is still to run from the start.
+# Screen result (tanh; run 2026-12-22 fourteenth session from the start, the stopped runs' directories deleted first;
+# the 2-core AMD EPYC VM, family 23 model 1, Zen 1, AVX2, one core per run, --torch-compile, about 26 minutes a run;
+# episode 1000, the deployed copy): seed 0 -2.698 (TV 5.9), seed 1 -2.459 (TV 11.1), mean -2.578 against the
+# preset's -0.637: it fails. SiLU's screen has not run; its entry is left out below until it runs. The screen's report
+# is the command below with --seeds 0,1.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/target_activation.yml \
 #       --seeds 0,1,2,3,4 --only naf:sb3_bnaf/TargetProblem-v0 --out docs/benchmark/screening/target_activation/TARGET_ACTIVATION.md
@@ -30,6 +35,3 @@ preset:
 tanh:
   csv: tact_tanh.csv
   settings: "the preset with activation_fn=nn.Tanh"
-silu:
-  csv: tact_silu.csv
-  settings: "the preset with activation_fn=nn.SiLU"
