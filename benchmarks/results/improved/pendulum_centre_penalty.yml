@@ -45,6 +45,7 @@
 # the rule as written; its TV median, 22.3, is half the preset's 43.1 on these seeds). inspect_run.py: the deployed
 # copies at a bound on 52 % and 30 % of the steps (the preset's 26 % and 12 %), control cost 0.159 and 0.100,
 # terminal reward -0.014 and -0.029. Neither weight goes on; the pendulum's preset stays the fifth.
+# Every inspect_run.py figure above is in return_parts_centre_penalty.md (its command in its first line).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_centre_penalty.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_centre_penalty/PENDULUM_CENTRE_PENALTY.md
