@@ -1,0 +1,36 @@
+# The pendulum, fifteenth session (issue #17, 2026-12-22): two candidates on top of the fifth preset (GB-BNAF:
+# keep_best_greedy, noise_greedy_every 5, hjb_weight 0.1, centre_smoothness 1e-3 with create_graph, Tanh layers;
+# hyperparams/improved/gb_bnaf.yml), whose held-out gap is 0.118 (target 0.10) and TV 3.70 x the optimal (target 3).
+# What motivates them (seeds 0-1 only): the fourteenth session's centre-penalty screen (pendulum_centre_penalty.yml)
+# at weight 1e-4 halved the TV on seeds 0-1 (31.1 and 13.5 against the preset's 48.9 and 37.2) and lost 0.022 of the
+# mean return (-0.1509 against -0.1286); at 1e-3 seed 1 never swung up. A weight between 0 and 1e-4 may keep most of
+# the TV's fall at a smaller cost in return. The second candidate: with Tanh layers V is smooth, so the HJB residual
+# (hjb_weight), which reads grad_x V and so the greedy control 150 dV/dx2, now constrains a gradient that varies with
+# x; at weight 1 it failed only on the authors' ReLU networks (OPTIONS.md), and the ablation (ablation_pendulum.yml)
+# shows it adding to the selection (-0.224 -> -0.200) at 0.1. Candidates, one at a time (a pendulum run takes about
+# 19 minutes a core on this 2-core VM):
+#   cp3e-5: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_penalty:3e-5
+#   hjb0.3: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams hjb_weight:0.3
+#           (runs only if cp3e-5 fails its screen)
+# Screen: seeds 0 and 1, 1000 episodes, one core and one CSV per seed (p15_<name>_seed<N>.csv; p15_<name>.csv is
+# their concatenation), e.g.
+#   python -m sb3_bnaf.benchmark --workers 1 --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds 0 \
+#       --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_penalty:3e-5 \
+#       --csv benchmarks/results/improved/p15_cp3e-5_seed0.csv --runs-dir benchmarks/runs/improved/p15_cp3e-5_seed0
+# The rule, written and committed before any of the runs started (the same as pendulum_centre_penalty.yml's). The
+# fifth preset (pact_tanh.csv) on seeds 0-1: -0.1528, -0.1043 (mean -0.1286), TV 48.9, 37.2; on seeds 0-4 IQM
+# -0.1553, median TV 37.2. The chattering target is TV <= 35.8 (3 x the optimal 11.92).
+# * Screen: a candidate goes on to seeds 2-4 if its mean final greedy return (episode 1000, the deployed copy) over
+#   seeds 0-1 is above -0.1286, or at least -0.1486 (within 0.02) with both seeds' TV <= 35.8.
+# * Choice (seeds 0-4): a candidate that went on becomes the pendulum's preset if its IQM over seeds 0-4 is above
+#   -0.1553, or at least -0.1753 with a median TV <= 35.8. Then seeds 5-9, once (heldout_pendulum_p15_seed<N>.csv).
+#   If seeds 0-3 already decide the choice whatever seed 4 gives, seeds 5-9 may be queued while seed 4 runs.
+# Report:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round15.yml \
+#       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round15/PENDULUM_ROUND15.md
+preset:
+  csv: pact_tanh.csv
+  settings: "the fifth pendulum preset (Tanh; hyperparams/improved/gb_bnaf.yml)"
+cp3e-5:
+  csv: p15_cp3e-5.csv
+  settings: "the preset with centre_penalty: 3e-5"
