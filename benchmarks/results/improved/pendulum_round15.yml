@@ -25,6 +25,13 @@
 # * Choice (seeds 0-4): a candidate that went on becomes the pendulum's preset if its IQM over seeds 0-4 is above
 #   -0.1553, or at least -0.1753 with a median TV <= 35.8. Then seeds 5-9, once (heldout_pendulum_p15_seed<N>.csv).
 #   If seeds 0-3 already decide the choice whatever seed 4 gives, seeds 5-9 may be queued while seed 4 runs.
+# Screen result (cp3e-5; 2026-12-22, the 2-core AMD EPYC VM (family 23 model 1, Zen 1, AVX2), one core per run,
+# about 19 minutes a run; episode 1000, the deployed copy): seed 0 -0.1305 (TV 25.8; the preset's -0.1528, TV 48.9),
+# seed 1 -0.1733 (TV 51.9; the preset's -0.1043, TV 37.2), mean -0.1519 against -0.1286, below -0.1486 and seed 1's
+# TV above 35.8: it fails. inspect_run.py (return_parts_round15.md): the deployed copies at a bound on 30 % and 46 %
+# of the steps, control cost 0.122 and 0.168 (the preset's 0.130 and 0.090), terminal reward -0.009 and -0.006; seed
+# 1's online network at episode 1000 is far off (-3.667, its centre up to 51 half-ranges outside U). hjb0.3's screen
+# runs next.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round15.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round15/PENDULUM_ROUND15.md
