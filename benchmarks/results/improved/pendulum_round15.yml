@@ -32,6 +32,12 @@
 # of the steps, control cost 0.122 and 0.168 (the preset's 0.130 and 0.090), terminal reward -0.009 and -0.006; seed
 # 1's online network at episode 1000 is far off (-3.667, its centre up to 51 half-ranges outside U). hjb0.3's screen
 # runs next.
+# Amended while hjb0.3's screen ran (its progress read, neither seed finished) and before any run of this third
+# candidate: SiLU layers instead of the preset's Tanh, the candidate pendulum_activation.yml left unrun (a smooth
+# activation that, unlike Tanh, does not saturate):
+#   silu: --conf-file hyperparams/improved/gb_bnaf.yml \
+#       --hyperparams "policy_kwargs:dict(net_arch=[256,128],keep_best_greedy=True,create_graph=True,activation_fn=nn.SiLU)"
+# It runs only if hjb0.3 fails its screen, under the same screen and choice rules (against the fifth preset).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round15.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round15/PENDULUM_ROUND15.md
