@@ -38,6 +38,11 @@
 #   silu: --conf-file hyperparams/improved/gb_bnaf.yml \
 #       --hyperparams "policy_kwargs:dict(net_arch=[256,128],keep_best_greedy=True,create_graph=True,activation_fn=nn.SiLU)"
 # It runs only if hjb0.3 fails its screen, under the same screen and choice rules (against the fifth preset).
+# Screen result (hjb0.3; the same machine and form): seed 0 -0.1386 (TV 47.6), seed 1 -0.1349 (TV 24.4), mean -0.1367
+# against -0.1286: within 0.02 of it, but seed 0's TV is above 35.8: it fails. Both seeds better than cp3e-5's mean;
+# against the preset, seed 0 better (-0.1528) and seed 1 worse (-0.1043). inspect_run.py (return_parts_round15.md):
+# the deployed copies at a bound on 38 % and 42 % of the steps, control cost 0.114 and 0.127, terminal reward -0.024
+# and -0.008. SiLU's screen runs next.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round15.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round15/PENDULUM_ROUND15.md
@@ -47,3 +52,6 @@ preset:
 cp3e-5:
   csv: p15_cp3e-5.csv
   settings: "the preset with centre_penalty: 3e-5"
+hjb0.3:
+  csv: p15_hjb0.3.csv
+  settings: "the preset with hjb_weight: 0.3"
