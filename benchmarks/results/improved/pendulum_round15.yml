@@ -43,6 +43,10 @@
 # against the preset, seed 0 better (-0.1528) and seed 1 worse (-0.1043). inspect_run.py (return_parts_round15.md):
 # the deployed copies at a bound on 38 % and 42 % of the steps, control cost 0.114 and 0.127, terminal reward -0.024
 # and -0.008. SiLU's screen runs next.
+# Screen result (silu; the same machine and form): seed 0 -0.1973 (TV 67.9), seed 1 -0.1862 (TV 45.3), mean -0.1918
+# against -0.1286: it fails. Both seeds reached about -0.2 early (seed 0 -0.1973 at episode 160, kept to the end;
+# seed 1 -0.2050 at 180, then -0.1862 from 840): worse than Tanh and about where the fourth preset (ReLU) ended on
+# these seeds (-0.2017, -0.1726). No candidate of this round goes on; the pendulum's preset stays the fifth.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round15.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round15/PENDULUM_ROUND15.md
@@ -55,3 +59,6 @@ cp3e-5:
 hjb0.3:
   csv: p15_hjb0.3.csv
   settings: "the preset with hjb_weight: 0.3"
+silu:
+  csv: p15_silu.csv
+  settings: "the preset with SiLU layers instead of Tanh"
