@@ -47,6 +47,13 @@
 # against -0.1286: it fails. Both seeds reached about -0.2 early (seed 0 -0.1973 at episode 160, kept to the end;
 # seed 1 -0.2050 at 180, then -0.1862 from 840): worse than Tanh and about where the fourth preset (ReLU) ended on
 # these seeds (-0.2017, -0.1726). No candidate of this round goes on; the pendulum's preset stays the fifth.
+# Amended after the three screens above and before any run of this fourth candidate (seeds 0-1 only informed it):
+# hjb0.3 ended both seeds near -0.137 with seed 0's control cost the lowest of the round (0.114) but its TV 47.6;
+# centre_penalty 1e-4 (pendulum_centre_penalty.yml) halved both seeds' TV (31.1, 13.5) at a cost in return. The two
+# act on different things (grad_x V's accuracy along the replayed states; the centre's distance from U), so:
+#   hjb0.3_cp1e-4: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams hjb_weight:0.3 centre_penalty:0.0001
+# Under the same screen and choice rules (against the fifth preset). The session has about 110 minutes left at its
+# start, so if it passes its screen, seeds 2-4 run and the choice is made, and seeds 5-9 wait for the next session.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round15.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round15/PENDULUM_ROUND15.md
