@@ -46,7 +46,7 @@
 # Screen result (silu; the same machine and form): seed 0 -0.1973 (TV 67.9), seed 1 -0.1862 (TV 45.3), mean -0.1918
 # against -0.1286: it fails. Both seeds reached about -0.2 early (seed 0 -0.1973 at episode 160, kept to the end;
 # seed 1 -0.2050 at 180, then -0.1862 from 840): worse than Tanh and about where the fourth preset (ReLU) ended on
-# these seeds (-0.2017, -0.1726). No candidate of this round goes on; the pendulum's preset stays the fifth.
+# these seeds (-0.2017, -0.1726). None of these three goes on.
 # Amended after the three screens above and before any run of this fourth candidate (seeds 0-1 only informed it):
 # hjb0.3 ended both seeds near -0.137 with seed 0's control cost the lowest of the round (0.114) but its TV 47.6;
 # centre_penalty 1e-4 (pendulum_centre_penalty.yml) halved both seeds' TV (31.1, 13.5) at a cost in return. The two
@@ -54,6 +54,12 @@
 #   hjb0.3_cp1e-4: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams hjb_weight:0.3 centre_penalty:0.0001
 # Under the same screen and choice rules (against the fifth preset). The session has about 110 minutes left at its
 # start, so if it passes its screen, seeds 2-4 run and the choice is made, and seeds 5-9 wait for the next session.
+# Screen result (hjb0.3_cp1e-4; the same machine and form): seed 0 -0.1256 (TV 15.3), seed 1 -0.1196 (TV 33.2), mean
+# -0.1226 against -0.1286, both TVs <= 35.8: it passes (on the return, and within the TV bound) and goes on to seeds
+# 2-4, which started at once. Better than the preset on seed 0 (-0.1528) and worse on seed 1 (-0.1043).
+# inspect_run.py (return_parts_round15.md): the deployed copies at a bound on 48 % and 8 % of the steps, control cost
+# 0.116 and 0.094, terminal reward -0.009 and -0.025; the online networks at episode 1000 are far worse (-3.354,
+# -0.325): the deployed copies are the selection's.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round15.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round15/PENDULUM_ROUND15.md
@@ -69,3 +75,6 @@ hjb0.3:
 silu:
   csv: p15_silu.csv
   settings: "the preset with SiLU layers instead of Tanh"
+hjb0.3_cp1e-4:
+  csv: p15_hjb0.3_cp1e-4.csv
+  settings: "the preset with hjb_weight: 0.3 and centre_penalty: 1e-4"
