@@ -60,6 +60,13 @@
 # inspect_run.py (return_parts_round15.md): the deployed copies at a bound on 48 % and 8 % of the steps, control cost
 # 0.116 and 0.094, terminal reward -0.009 and -0.025; the online networks at episode 1000 are far worse (-3.354,
 # -0.325): the deployed copies are the selection's.
+# Seeds 2-3 (hjb0.3_cp1e-4; the same machine and form, with the CI job sharing the cores): seed 2 -1.6464 (TV 5.9),
+# seed 3 -1.1698 (TV 10.4): neither swings the pendulum up (the deployed copies' terminal rewards -1.595 and -1.076,
+# control cost 0.051 and 0.094; return_parts_round15.md); their kept copies are from episodes 880 and 380, and the
+# online networks at episode 1000 are worse (-2.352, -3.316). The preset had -0.1597 and -0.1656 on these seeds. So
+# the IQM over seeds 0-4 is at most -0.4717 whatever seed 4 gives (scipy's trim_mean(0.25), as rliable's IQM),
+# below -0.1753: it is not chosen, seeds 5-9 are not run, and the pendulum's preset stays the fifth. Seed 4 runs as a
+# record.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round15.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round15/PENDULUM_ROUND15.md
