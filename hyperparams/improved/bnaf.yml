@@ -1,7 +1,7 @@
 # BNAF presets of issue #17: the authors' entry (hyperparams/bnaf.yml) with the options beyond the paper
 # that the choices on seeds 0-4 kept. Problems without an entry here keep the authors' settings. Train with
 #   python -m sb3_bnaf.train --algo bnaf --env sb3_bnaf/VanDerPol-v0 --conf-file hyperparams/improved/bnaf.yml
-# Each choice, its rule, its seeds 0-4 and held-out numbers, and the --hyperparams that give the one before back:
+# Each choice, its rule, its seeds 0-4 and held-out numbers, and the --hyperparams that give it back from this file:
 # docs/benchmark/IMPROVED.md, "The presets, one choice at a time".
 
 # Van der Pol, the fourth choice (benchmarks/results/improved/vdp_model_actions.yml): the best quiet episode's

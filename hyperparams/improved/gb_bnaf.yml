@@ -1,7 +1,7 @@
 # GB-BNAF presets of issue #17: the authors' entry (hyperparams/gb_bnaf.yml) with the options beyond the paper
 # that the choices on seeds 0-4 kept. Problems without an entry here keep the authors' settings. Train with
 #   python -m sb3_bnaf.train --algo gb_bnaf --env sb3_bnaf/Pendulum-v0 --conf-file hyperparams/improved/gb_bnaf.yml
-# Each choice, its rule, its seeds 0-4 and held-out numbers, and the --hyperparams that give the one before back:
+# Each choice, its rule, its seeds 0-4 and held-out numbers, and the --hyperparams that give it back from this file:
 # docs/benchmark/IMPROVED.md, "The presets, one choice at a time".
 
 # Pendulum, the fifth choice (benchmarks/results/improved/pendulum_activation.yml): the best quiet episode's network

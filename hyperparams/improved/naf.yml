@@ -1,7 +1,7 @@
 # NAF presets of issue #17: the authors' entry (hyperparams/naf.yml) with the options beyond the paper
 # that the choices on seeds 0-4 kept. Problems without an entry here keep the authors' settings. Train with
 #   python -m sb3_bnaf.train --algo naf --env sb3_bnaf/DubinsCar-v0 --conf-file hyperparams/improved/naf.yml
-# Each choice, its rule, its seeds 0-4 and held-out numbers, and the --hyperparams that give the one before back:
+# Each choice, its rule, its seeds 0-4 and held-out numbers, and the --hyperparams that give it back from this file:
 # docs/benchmark/IMPROVED.md, "The presets, one choice at a time".
 
 # Dubins car, the second choice (benchmarks/results/improved/selection.yml): the best quiet episode's network
