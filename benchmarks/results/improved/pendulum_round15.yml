@@ -67,6 +67,13 @@
 # the IQM over seeds 0-4 is at most -0.4717 whatever seed 4 gives (scipy's trim_mean(0.25), as rliable's IQM),
 # below -0.1753: it is not chosen, seeds 5-9 are not run, and the pendulum's preset stays the fifth. Seed 4 runs as a
 # record.
+# Seed 4 (the record): -0.1573 (TV 38.0; the preset's -0.1535, TV 43.1). Over seeds 0-4: median -0.1573 (the
+# preset's -0.1535), IQM -0.4842 (the preset's -0.1553), median TV 15.3 (1.29 x the optimal; the preset's 37.2):
+# where it swings up it plays the preset's return with a fraction of its chattering, but two seeds of five never
+# swing up. The report over seeds 0-4:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round15.yml \
+#       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 \
+#       --out docs/benchmark/screening/pendulum_round15/seeds0-4/PENDULUM_ROUND15_SEEDS0-4.md
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round15.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round15/PENDULUM_ROUND15.md
