@@ -64,7 +64,8 @@
 # seed 3 -1.1698 (TV 10.4): neither swings the pendulum up (the deployed copies' terminal rewards -1.595 and -1.076,
 # control cost 0.051 and 0.094; return_parts_round15.md); their kept copies are from episodes 880 and 380, and the
 # online networks at episode 1000 are worse (-2.352, -3.316). The preset had -0.1597 and -0.1656 on these seeds. So
-# the IQM over seeds 0-4 is at most -0.4717 whatever seed 4 gives (scipy's trim_mean(0.25), as rliable's IQM),
+# the IQM over seeds 0-4 is at most -0.4717 whatever seed 4 gives (scipy's trim_mean(0.25), as rliable's IQM: it
+# drops the lowest and the highest of five, so at best the mean of -1.1698, -0.1256, -0.1196),
 # below -0.1753: it is not chosen, seeds 5-9 are not run, and the pendulum's preset stays the fifth. Seed 4 runs as a
 # record.
 # Seed 4 (the record): -0.1573 (TV 38.0; the preset's -0.1535, TV 43.1). Over seeds 0-4: median -0.1573 (the
