@@ -173,6 +173,32 @@ def test_centre_penalty_errors():
         BNAF("MlpPolicy", ENV_ID, centre_penalty=-0.1)
 
 
+def test_centre_penalty_start_keeps_the_penalty_off_for_that_fraction_of_the_run():
+    model = BNAF("MlpPolicy", ENV_ID, seed=0, learning_starts=64, batch_size=64, centre_penalty=0.5, centre_penalty_start=0.5)
+    weights = []  # (environment steps so far, the penalty the update's loss got)
+    loss_function = model._loss_function
+
+    def recording(*args):
+        weights.append((model.num_timesteps, args[5]))  # bellman_loss(q_net, q_net_target, batch, gamma, loss, penalty, ...)
+        return loss_function(*args)
+
+    model._loss_function = recording
+    model.learn(200)
+    # One update after each step from learning_starts on; on from half of learn(200)'s steps, i.e. from step 100.
+    assert weights == [(step, 0.0 if step < 100 else 0.5) for step in range(65, 201)]
+    assert model._active_centre_penalty() == 0.5
+    model.learn(200)  # a new run (reset_num_timesteps, learning_starts again): the fraction counts from its own start
+    assert weights[136:] == weights[:136]
+
+
+def test_centre_penalty_start_errors():
+    for bad in (-0.1, 1.0, float("nan"), True):
+        with pytest.raises(ValueError, match=r"centre_penalty_start must be a fraction of the run in \[0, 1\)"):
+            BNAF("MlpPolicy", ENV_ID, centre_penalty=1e-3, centre_penalty_start=bad)
+    with pytest.raises(ValueError, match=r"centre_penalty_start=0\.5 delays a penalty that is off: set centre_penalty > 0"):
+        BNAF("MlpPolicy", ENV_ID, centre_penalty_start=0.5)
+
+
 # ---------------------------------------------------------------------------------- centre smoothness
 def centre_steps(model, batch) -> np.ndarray:
     """||mu~(s') - mu~(s)||^2 in half-ranges of U per transition, from the full forward pass and the action space."""

@@ -263,6 +263,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         n_value_networks=2,
         activation="tanh",
         centre_penalty=1e-3,
+        centre_penalty_start=0.5,
         centre_smoothness=1e-2,
         hjb_weight=0.1,
         average_tau=0.05,
@@ -301,6 +302,9 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert (kwargs["n_steps"], kwargs["centre_penalty"], kwargs["hjb_weight"]) == (5, 1e-3, 0.1)
         model = CLASSES["bnaf"]("MlpPolicy", "sb3_bnaf/VanDerPol-v0", **kwargs)  # the sampled kwargs build a model
         assert model.n_steps == 5 and model.q_net.n_value_networks == 2 and model.hjb_weight == 0.1
+        assert model.centre_penalty_start == 0.5
+        no_penalty = sample_bnaf_params(_fixed(squash="clip", **{**options, "centre_penalty": 0.0}), 1, 1, {})
+        assert "centre_penalty_start" not in no_penalty  # nothing to delay
         assert isinstance(model.q_net.mlp.activation, th.nn.Tanh)
         relu = sample_bnaf_params(_fixed(squash="clip", **{**options, "activation": "relu"}), 1, 1, {})
         assert "activation_fn" not in relu["policy_kwargs"]  # the paper's: the policy's default
@@ -935,11 +939,13 @@ def test_train_and_enjoy_fail_loudly_when_the_zoo_bypasses_their_hooks(monkeypat
 IMPROVED_FILES = sorted((hyperparams_folder() / "improved").glob("*.yml"))
 #: The keys a preset may change or add to the authors' entry: the options beyond the paper.
 OPTION_KEYS = {
-    "model_actions", "model_states", "target_value_max", "centre_penalty", "centre_smoothness", "hjb_weight", "n_steps",
-    "noise_greedy_every", "noise_final_factor", "gradient_steps", "learning_rate",
+    "model_actions", "model_states", "target_value_max", "centre_penalty", "centre_penalty_start", "centre_smoothness",
+    "hjb_weight", "n_steps", "noise_greedy_every", "noise_final_factor", "gradient_steps", "learning_rate",
 }  # fmt: skip
 #: The option keys that the algorithm keeps as attributes of the same name.
-MODEL_ATTRIBUTE_KEYS = {"model_actions", "model_states", "target_value_max", "centre_penalty", "centre_smoothness"}
+MODEL_ATTRIBUTE_KEYS = {
+    "model_actions", "model_states", "target_value_max", "centre_penalty", "centre_penalty_start", "centre_smoothness",
+}  # fmt: skip
 #: The policy keywords a preset may change or add to the authors' policy_kwargs: the options beyond the paper.
 POLICY_OPTION_KEYS = {"keep_best_greedy", "n_value_networks", "average_tau", "scale_time", "create_graph", "activation_fn"}
 

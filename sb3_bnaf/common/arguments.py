@@ -27,6 +27,7 @@ def check_arguments(
     model_states: int = 0,
     target_value_max: float | None = None,
     centre_smoothness: float = 0.0,
+    centre_penalty_start: float = 0.0,
 ) -> None:
     """Raise a ``ValueError`` naming the first argument of :class:`~sb3_bnaf.NAF` out of its range.
 
@@ -49,6 +50,17 @@ def check_arguments(
     ):
         if isinstance(weight, bool) or not (isinstance(weight, numbers.Real) and np.isfinite(weight) and weight >= 0):
             raise ValueError(f"{name} must be a finite number >= 0 (0: off), got {weight!r}")
+    if isinstance(centre_penalty_start, bool) or not (
+        isinstance(centre_penalty_start, numbers.Real) and 0 <= centre_penalty_start < 1
+    ):
+        raise ValueError(
+            f"centre_penalty_start must be a fraction of the run in [0, 1) (0: from the start), got {centre_penalty_start!r}"
+        )
+    if centre_penalty_start and not centre_penalty:
+        raise ValueError(
+            f"centre_penalty_start={centre_penalty_start!r} delays a penalty that is off: set centre_penalty > 0, "
+            "or centre_penalty_start=0"
+        )
     if isinstance(n_steps, bool) or not (isinstance(n_steps, (int, np.integer)) and n_steps >= 1):
         raise ValueError(f"n_steps must be an integer >= 1 (1: the paper's one-step target), got {n_steps!r}")
     if isinstance(model_actions, bool) or not (isinstance(model_actions, (int, np.integer)) and model_actions >= 0):

@@ -67,6 +67,9 @@ class NAF(OffPolicyAlgorithm):
     :param centre_penalty: beyond the paper, off by default (0): the weight of a penalty on the centre mu~
         outside U, the mean over the batch of sum_j max(0, abs(mu~_j - c_j) / s_j - 1)^2 (in half-ranges s of U).
         For the paper's family only (NAF's centre is in U); GB-BNAF needs ``create_graph=True`` for it
+    :param centre_penalty_start: beyond the paper, 0 by default: the fraction of the run, in [0, 1), before which
+        ``centre_penalty`` is off (1 - SB3's progress remaining, so 0.5 of ``learn(50_000)``: from step 25,000 on),
+        so that the large controls a swing-up needs are learned before the centre is pulled back into U
     :param hjb_weight: beyond the paper, off by default (0): the weight of the squared residual of the
         Hamilton-Jacobi-Bellman equation of V at the replayed states, times Δt_k (:class:`~sb3_bnaf.common.hjb.HJBResidual`);
         needs the environment's problem (f, g, q, r, a diagonal r) and the time in the observation
@@ -119,6 +122,7 @@ class NAF(OffPolicyAlgorithm):
         loss: str = "mse",
         max_grad_norm: float | None = None,
         centre_penalty: float = 0.0,
+        centre_penalty_start: float = 0.0,
         hjb_weight: float = 0.0,
         model_actions: int = 0,
         model_states: int = 0,
@@ -135,9 +139,9 @@ class NAF(OffPolicyAlgorithm):
     ) -> None:
         check_arguments(
             batch_size=batch_size, tau=tau, gamma=gamma, loss=loss, max_grad_norm=max_grad_norm, centre_penalty=centre_penalty,
-            hjb_weight=hjb_weight, n_steps=n_steps, optimize_memory_usage=optimize_memory_usage,
-            model_actions=model_actions, model_states=model_states, target_value_max=target_value_max,
-            centre_smoothness=centre_smoothness,
+            centre_penalty_start=centre_penalty_start, hjb_weight=hjb_weight, n_steps=n_steps,
+            optimize_memory_usage=optimize_memory_usage, model_actions=model_actions, model_states=model_states,
+            target_value_max=target_value_max, centre_smoothness=centre_smoothness,
         )  # fmt: skip
         if learning_starts is None:
             learning_starts = int(batch_size)
@@ -170,6 +174,7 @@ class NAF(OffPolicyAlgorithm):
         self.loss = loss
         self.max_grad_norm = max_grad_norm
         self.centre_penalty = float(centre_penalty)
+        self.centre_penalty_start = float(centre_penalty_start)
         self.hjb_weight = float(hjb_weight)
         self.model_actions = int(model_actions)
         self.model_states = int(model_states)
@@ -331,7 +336,7 @@ class NAF(OffPolicyAlgorithm):
                 replay_data,
                 self.gamma,
                 self.loss,
-                self.centre_penalty,
+                self._active_centre_penalty(),
                 self.target_value_max,
                 self.centre_smoothness,
             )
@@ -344,7 +349,7 @@ class NAF(OffPolicyAlgorithm):
             replay_data,
             self.gamma,
             self.loss,
-            self.centre_penalty,
+            self._active_centre_penalty(),
             self._hjb,
             self.hjb_weight,
             self._model_transitions,
@@ -354,6 +359,12 @@ class NAF(OffPolicyAlgorithm):
         self.policy.optimizer.zero_grad(set_to_none=True)
         loss.backward()
         return loss, parts
+
+    def _active_centre_penalty(self) -> float:
+        """``centre_penalty``, or 0 while the run is short of ``centre_penalty_start`` (a fraction of it)."""
+        if self.centre_penalty_start and 1.0 - self._current_progress_remaining < self.centre_penalty_start:
+            return 0.0
+        return self.centre_penalty
 
     def dump_logs(self) -> None:
         if self._last_parts is not None:

@@ -44,7 +44,8 @@ def set_tuning_budget(episodes: int | None) -> None:
 def set_search_options(enabled: bool, has_problem: bool = True) -> None:
     """Whether the samplers also search the options beyond the paper (off: the paper's settings only).
 
-    :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty``, ``centre_smoothness``,
+    :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty`` (with ``centre_penalty_start``),
+        ``centre_smoothness``,
         ``average_tau``, ``hjb_weight``, ``activation`` (the hidden layers', :data:`ACTIVATIONS`),
         ``scale_time``, ``model_actions``, ``model_states``, ``target_value_max``, ``noise_greedy_every`` (with
         ``keep_best_greedy`` where it is not 0) and ``lr_schedule`` (the learning rate constant or decaying linearly to 0).
@@ -66,6 +67,8 @@ def _suggest_options(trial: optuna.Trial, params: dict[str, Any], free_centre: b
     # The penalty acts on a centre that may leave U, and GB-BNAF's only with the loss through grad_x V.
     if free_centre and params.get("create_graph", True):
         params["centre_penalty"] = trial.suggest_categorical("centre_penalty", [0.0, 1e-3, 1e-2])
+        if params["centre_penalty"]:  # on from the start, or from the run's middle (after a swing-up is learned)
+            params["centre_penalty_start"] = trial.suggest_categorical("centre_penalty_start", [0.0, 0.5])
     # The step of the centre between consecutive states; GB-BNAF's centre (grad_x V) has a gradient only then.
     if params.get("create_graph", True):
         params["centre_smoothness"] = trial.suggest_categorical("centre_smoothness", [0.0, 1e-3, 1e-2])
