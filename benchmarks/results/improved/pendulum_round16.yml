@@ -1,0 +1,36 @@
+# The pendulum, sixteenth session (issue #17, 2026-12-23): one candidate on top of the fifth preset (GB-BNAF:
+# keep_best_greedy, noise_greedy_every 5, hjb_weight 0.1, centre_smoothness 1e-3 with create_graph, Tanh layers;
+# hyperparams/improved/gb_bnaf.yml), whose held-out gap is 0.118 (target 0.10) and TV 3.70 x the optimal (target 3).
+# What motivates it (seeds 0-4 only, pendulum_round15.yml): hjb_weight 0.3 with centre_penalty 1e-4 passed its screen
+# (seeds 0-1: -0.1256 TV 15.3, -0.1196 TV 33.2) and on seed 4 kept the preset's return (-0.1573), but seeds 2 and 3
+# never swung the pendulum up (-1.6464, -1.1698). The fourteenth session's centre_penalty 1e-3 did the same to seed 1.
+# The likely mechanism: the penalty flattens V's slope in x2 on the replayed states before the swing-up, which needs
+# the large controls, is learned. The preset (no penalty) first passes -0.5 at episodes 160, 100, 380, 720, 80 on
+# seeds 0-4 (pact_tanh.csv), the pair at 280, 60, never, never, 100. The candidate keeps the penalty off for the
+# first half of the run (centre_penalty_start, new this session: the fraction of the run before which the penalty is
+# off), so that the swing-up is learned first and the penalty then removes the chattering:
+#   hjb0.3_cp1e-4_start0.5: --conf-file hyperparams/improved/gb_bnaf.yml \
+#       --hyperparams hjb_weight:0.3 centre_penalty:0.0001 centre_penalty_start:0.5
+# Screen: seeds 0 and 1, 1000 episodes, one core and one CSV per seed (p16_<name>_seed<N>.csv; p16_<name>.csv is
+# their concatenation), e.g.
+#   python -m sb3_bnaf.benchmark --workers 1 --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds 0 \
+#       --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams hjb_weight:0.3 centre_penalty:0.0001 \
+#       centre_penalty_start:0.5 --csv benchmarks/results/improved/p16_hjb0.3_cp1e-4_start0.5_seed0.csv \
+#       --runs-dir benchmarks/runs/improved/p16_hjb0.3_cp1e-4_start0.5_seed0
+# The rule, written and committed before any of the runs started (round 15's, against the fifth preset). The fifth
+# preset (pact_tanh.csv) on seeds 0-1: -0.1528, -0.1043 (mean -0.1286), TV 48.9, 37.2; on seeds 0-4 IQM -0.1553,
+# median TV 37.2. The chattering target is TV <= 35.8 (3 x the optimal 11.92).
+# * Screen: the candidate goes on to seeds 2-4 if its mean final greedy return (episode 1000, the deployed copy) over
+#   seeds 0-1 is above -0.1286, or at least -0.1486 (within 0.02) with both seeds' TV <= 35.8.
+# * Choice (seeds 0-4): it becomes the pendulum's preset if its IQM over seeds 0-4 is above -0.1553, or at least
+#   -0.1753 with a median TV <= 35.8. Then seeds 5-9, once (heldout_pendulum_p16_seed<N>.csv). If seeds 0-3 already
+#   decide the choice whatever seed 4 gives, seeds 5-9 may be queued while seed 4 runs.
+preset:
+  csv: pact_tanh.csv
+  settings: "the fifth pendulum preset (Tanh; hyperparams/improved/gb_bnaf.yml)"
+hjb0.3_cp1e-4:
+  csv: p15_hjb0.3_cp1e-4.csv
+  settings: "the preset with hjb_weight: 0.3 and centre_penalty: 1e-4 (round 15)"
+hjb0.3_cp1e-4_start0.5:
+  csv: p16_hjb0.3_cp1e-4_start0.5.csv
+  settings: "the preset with hjb_weight: 0.3 and centre_penalty: 1e-4 from the run's middle (centre_penalty_start: 0.5)"
