@@ -25,6 +25,13 @@
 # * Choice (seeds 0-4): it becomes the pendulum's preset if its IQM over seeds 0-4 is above -0.1553, or at least
 #   -0.1753 with a median TV <= 35.8. Then seeds 5-9, once (heldout_pendulum_p16_seed<N>.csv). If seeds 0-3 already
 #   decide the choice whatever seed 4 gives, seeds 5-9 may be queued while seed 4 runs.
+# Screen result (2026-12-23, the 2-core AMD EPYC VM (family 25 model 1, Zen 3, AVX2), one core per run, about 8.5
+# minutes a run; episode 1000, the deployed copy): seed 0 -0.1244 (TV 17.2; the preset's -0.1528, TV 48.9), seed 1
+# -0.1237 (TV 45.4; the preset's -0.1043, TV 37.2), mean -0.1240 against -0.1286: it passes (on the return) and goes
+# on to seeds 2-4, which started at once. Until episode 500 each run is hjb0.3's of round 15 (the same seed 0 return
+# -0.1386, TV 47.6, kept from episode 380); both improved after the penalty started: seed 0 -0.1244 at episode 820,
+# seed 1 -0.1497 at 800 and -0.1237 at 920. inspect_run.py (return_parts_round16.md): the deployed copies at a bound on
+# 42 % and 18 % of the steps, control cost 0.116 and 0.106, terminal reward -0.008 and -0.017.
 preset:
   csv: pact_tanh.csv
   settings: "the fifth pendulum preset (Tanh; hyperparams/improved/gb_bnaf.yml)"
