@@ -1,0 +1,29 @@
+# The target problem: n-step Bellman targets on its preset (issue #17, 2026-12-23 sixteenth session). The target
+# problem's only state reward is terminal, -x1^2 - x2^2 - (x3 - 2)^2 - (x4 - 2)^2 at T = 10, 100 steps away from the
+# start, and its control cost 0.001 |u|^2 dt is small: with one-step targets and gamma = 1 the terminal reward has to
+# travel back 100 steps, one Polyak-averaged target network at a time. The kept copies of the preset (tma_ma1.csv,
+# seeds 0-4) were still improving at episodes 880-920 on two seeds, and the first preset's (select_target.csv) at
+# 840-1000: the value is still being propagated at the end of the budget. n-step targets (SB3's own n-step replay,
+# OPTIONS.md) carry it n steps per update; they were screened on the authors' settings on Van der Pol and the
+# pendulum (OPTIONS.md's first table), never on this problem. The dynamics are deterministic, so the only bias of an
+# n-step target is that it follows the played (noisy) actions for n - 1 steps; n = 3 keeps that short. Candidate, on
+# top of the target problem's preset (NAF, keep_best_greedy + noise_greedy_every 5 + model_actions 1;
+# hyperparams/improved/naf.yml):
+#   n3: --torch-compile --conf-file hyperparams/improved/naf.yml --hyperparams n_steps:3
+# Screen: seeds 0 and 1, 1000 episodes, one core and one CSV per seed (tns_n3_seed<N>.csv; tns_n3.csv is their
+# concatenation), e.g.
+#   python -m sb3_bnaf.benchmark --workers 1 --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds 0 --torch-compile \
+#       --conf-file hyperparams/improved/naf.yml --hyperparams n_steps:3 \
+#       --csv benchmarks/results/improved/tns_n3_seed0.csv --runs-dir benchmarks/runs/improved/tns_n3_seed0
+# The rule, written and committed before either run started (target_model_actions4.yml's). The preset (tma_ma1.csv)
+# on seeds 0-1: -0.251, -1.024 (mean -0.637); on seeds 0-4 IQM -1.166.
+# * Screen: it goes on to seeds 2-4 if its mean final greedy return (episode 1000, the deployed copy) over seeds 0-1
+#   is above -0.637.
+# * Choice (seeds 0-4): it becomes the target problem's preset if its IQM over seeds 0-4 is above -1.166; then
+#   seeds 5-9, once.
+preset:
+  csv: tma_ma1.csv
+  settings: "the target problem's preset: hyperparams/improved/naf.yml (keep_best_greedy, noise_greedy_every 5, model_actions 1)"
+n3:
+  csv: tns_n3.csv
+  settings: "the preset with n_steps: 3"
