@@ -32,6 +32,15 @@
 # -0.1386, TV 47.6, kept from episode 380); both improved after the penalty started: seed 0 -0.1244 at episode 820,
 # seed 1 -0.1497 at 800 and -0.1237 at 920. inspect_run.py (return_parts_round16.md): the deployed copies at a bound on
 # 42 % and 18 % of the steps, control cost 0.116 and 0.106, terminal reward -0.008 and -0.017.
+# Seeds 2-3 (the same machine and form): seed 2 -1.1575 (TV 15.4; the preset's -0.1597), seed 3 -0.1604 (TV 44.9; the
+# preset's -0.1656). Seed 2 never swings up, and not because of the penalty: its kept return is -1.2370 from episode
+# 120 to 820, before the penalty starts at episode 500 (the preset's seed 2 had -0.2412 at episode 500), so on this
+# seed it is hjb_weight 0.3 that keeps it down. Seed 3 swings up at episode 60-140 (round 15's pair, with the penalty
+# from the start, never did). inspect_run.py: the deployed copies' terminal rewards -1.067 and -0.009, control cost
+# 0.090 and 0.152. Seeds 0-3 do not decide the choice: with seed 2 the lowest, the IQM is the mean of -0.1244,
+# -0.1604 and seed 4's return where seed 4 lies between them and -1.1575, so it is above -0.1553 if seed 4 gives more
+# than -0.1811 (and at least -0.1753 if it gives at least -0.2411 with a TV <= 35.8, the median TV then being <= 35.8).
+# Seed 4 runs next; seeds 5-9 wait for it.
 preset:
   csv: pact_tanh.csv
   settings: "the fifth pendulum preset (Tanh; hyperparams/improved/gb_bnaf.yml)"
