@@ -41,6 +41,12 @@
 # -0.1604 and seed 4's return where seed 4 lies between them and -1.1575, so it is above -0.1553 if seed 4 gives more
 # than -0.1811 (and at least -0.1753 if it gives at least -0.2411 with a TV <= 35.8, the median TV then being <= 35.8).
 # Seed 4 runs next; seeds 5-9 wait for it.
+# Amended while seed 4 ran (seeds 0-3 only informed it), before any run of this second candidate: the penalty from the
+# run's middle on the preset's hjb_weight 0.1 (seed 2 above is stuck under hjb_weight 0.3 before the penalty starts,
+# while on seeds 0-1 both runs improved after it started):
+#   cp1e-4_start0.5: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_penalty:0.0001 centre_penalty_start:0.5
+# It runs only if the first candidate is not chosen, under the same screen and choice rules (against the fifth
+# preset; p16_<name>_seed<N>.csv).
 preset:
   csv: pact_tanh.csv
   settings: "the fifth pendulum preset (Tanh; hyperparams/improved/gb_bnaf.yml)"
@@ -50,3 +56,6 @@ hjb0.3_cp1e-4:
 hjb0.3_cp1e-4_start0.5:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the preset with hjb_weight: 0.3 and centre_penalty: 1e-4 from the run's middle (centre_penalty_start: 0.5)"
+cp1e-4_start0.5:
+  csv: p16_cp1e-4_start0.5.csv
+  settings: "the preset with centre_penalty: 1e-4 from the run's middle (centre_penalty_start: 0.5)"
