@@ -4,10 +4,10 @@
 # Each choice, its rule, its seeds 0-4 and held-out numbers, and the --hyperparams that give it back from this file:
 # docs/benchmark/IMPROVED.md, "The presets, one choice at a time".
 
-# Pendulum, the fifth choice (benchmarks/results/improved/pendulum_activation.yml): the best quiet episode's network
-# deployed (keep_best_greedy with noise_greedy_every 5), the HJB residual at weight 0.1, the centre's smoothness at
-# 1e-3 (it reaches V through create_graph), Tanh layers. Held out (seeds 5-9): median -0.1504 (gap 0.118, target
-# 0.10), TV 3.70 x the optimal (target 3).
+# Pendulum, the sixth choice (benchmarks/results/improved/pendulum_round16.yml): the best quiet episode's network
+# deployed (keep_best_greedy with noise_greedy_every 5), the HJB residual at weight 0.3, the centre's smoothness at
+# 1e-3 (it reaches V through create_graph), Tanh layers, and the centre penalty 1e-4 from the run's middle
+# (centre_penalty_start 0.5). Seeds 0-4: IQM -0.1390, median TV 27.2 (2.28 x the optimal). Held out (seeds 5-9): running.
 sb3_bnaf/Pendulum-v0:
   n_timesteps: 50000
   policy: 'MlpPolicy'
@@ -23,5 +23,7 @@ sb3_bnaf/Pendulum-v0:
   noise_decay_episodes: 1000
   policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True, create_graph=True, activation_fn=nn.Tanh)"
   noise_greedy_every: 5
-  hjb_weight: 0.1
+  hjb_weight: 0.3
   centre_smoothness: !!float 1e-3
+  centre_penalty: !!float 1e-4
+  centre_penalty_start: 0.5

@@ -47,6 +47,17 @@
 #   cp1e-4_start0.5: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_penalty:0.0001 centre_penalty_start:0.5
 # It runs only if the first candidate is not chosen, under the same screen and choice rules (against the fifth
 # preset; p16_<name>_seed<N>.csv).
+# Seed 4 (the same machine and form): -0.1323 (TV 27.2; the preset's -0.1535, TV 43.1). Its kept copies' TV fell from
+# 65.2 (episode 360) to 21.7-28.0 after the penalty started (episodes 540-1000) while the return rose from -0.1551 to
+# -0.1323. inspect_run.py: the deployed copy at a bound on 18 % of the steps, control cost 0.087, terminal reward
+# -0.046. Over seeds 0-4: -0.1244, -0.1237, -1.1575, -0.1604, -0.1323, median -0.1323 (the preset's -0.1535), IQM
+# -0.1390 (scipy's trim_mean(0.25): the mean of -0.1244, -0.1323, -0.1604) against the preset's -0.1553, median TV
+# 27.2 (2.28 x the optimal 11.92; the preset's 37.2): **it is chosen**, and becomes the pendulum's sixth preset in
+# hyperparams/improved/gb_bnaf.yml. The second candidate (cp1e-4_start0.5) is not run. Seeds 5-9 run once
+# (heldout_pendulum_p16_seed<N>.csv), queued at once.
+# Report over seeds 0-4:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round16.yml \
+#       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round16/PENDULUM_ROUND16.md
 preset:
   csv: pact_tanh.csv
   settings: "the fifth pendulum preset (Tanh; hyperparams/improved/gb_bnaf.yml)"
@@ -56,6 +67,3 @@ hjb0.3_cp1e-4:
 hjb0.3_cp1e-4_start0.5:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the preset with hjb_weight: 0.3 and centre_penalty: 1e-4 from the run's middle (centre_penalty_start: 0.5)"
-cp1e-4_start0.5:
-  csv: p16_cp1e-4_start0.5.csv
-  settings: "the preset with centre_penalty: 1e-4 from the run's middle (centre_penalty_start: 0.5)"
