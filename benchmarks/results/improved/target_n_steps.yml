@@ -21,6 +21,12 @@
 #   is above -0.637.
 # * Choice (seeds 0-4): it becomes the target problem's preset if its IQM over seeds 0-4 is above -1.166; then
 #   seeds 5-9, once.
+# Screen result (2026-12-23, the 2-core AMD EPYC VM (family 25 model 1, Zen 3, AVX2), one core per run, about 9-10
+# minutes a run; episode 1000, the deployed copy): seed 0 -0.1120 (TV 16.9; the preset's -0.251), seed 1 -0.2676 (TV
+# 12.4; the preset's -1.024), mean -0.1898 against -0.637: it passes, and seeds 2-4 run next. Both kept copies still
+# improved late (seed 0 at episode 880, seed 1 at 780 and 960). inspect_run.py: the deployed copies at a bound on
+# 13 % and 14 % of the steps, control cost 0.0046 and 0.0079 (the optimal 0.0015), terminal reward -0.1075 and
+# -0.2597 (the miss of the target is the gap); the online networks at episode 1000 are worse (-0.249, -3.254).
 preset:
   csv: tma_ma1.csv
   settings: "the target problem's preset: hyperparams/improved/naf.yml (keep_best_greedy, noise_greedy_every 5, model_actions 1)"
