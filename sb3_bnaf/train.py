@@ -13,7 +13,8 @@ evaluation logs (see :mod:`sb3_bnaf.zoo` and ``docs/ZOO.md``). Flags added to th
 ``--search-options``
     With ``-optimize``: the samplers also search the options beyond the paper (``n_steps`` in
     {1, 3, 5}, ``n_value_networks`` in {1, 2}, ``centre_penalty`` in {0, 1e-3, 1e-2} for the bounded
-    family (with ``centre_penalty_start`` in {0, 0.5} where it is not 0), ``hjb_weight`` in {0, 0.1, 1} where the environment has a problem); off by default.
+    family (with ``centre_penalty_start`` in {0, 0.5} where it is not 0), ``hjb_weight`` in {0, 0.1, 1}
+    where the environment has a problem); off by default.
 ``--heartbeat-interval S``, ``--grace-period S``, ``--trial-retries N``
     With ``-optimize`` and an RDB ``--storage`` (SQLite, PostgreSQL, ...): Optuna's heartbeat,
     on by default (60 s, 180 s, 3 retries). A trial whose worker died (no heartbeat for the grace

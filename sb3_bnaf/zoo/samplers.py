@@ -45,8 +45,7 @@ def set_search_options(enabled: bool, has_problem: bool = True) -> None:
     """Whether the samplers also search the options beyond the paper (off: the paper's settings only).
 
     :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty`` (with ``centre_penalty_start``),
-        ``centre_smoothness``,
-        ``average_tau``, ``hjb_weight``, ``activation`` (the hidden layers', :data:`ACTIVATIONS`),
+        ``centre_smoothness``, ``average_tau``, ``hjb_weight``, ``activation`` (the hidden layers', :data:`ACTIVATIONS`),
         ``scale_time``, ``model_actions``, ``model_states``, ``target_value_max``, ``noise_greedy_every`` (with
         ``keep_best_greedy`` where it is not 0) and ``lr_schedule`` (the learning rate constant or decaying linearly to 0).
     :param has_problem: whether the environment exposes its problem (``hjb_weight``, ``scale_time``,
