@@ -23,9 +23,9 @@ sb3_bnaf/DubinsCar-v0:
   policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
   noise_greedy_every: 5
 
-# Target problem, the second choice (benchmarks/results/improved/target_model_actions.yml): the same selection and
-# Bellman targets of one unplayed action per replayed state (model_actions: 1). Held out (seeds 5-9): median -1.567
-# (gap 1.565, target 0.50), where the first choice (`--hyperparams model_actions:0`) had -0.787 on the same seeds.
+# Target problem, the third choice (benchmarks/results/improved/target_n_steps.yml): the same selection, Bellman
+# targets of one unplayed action per replayed state (model_actions: 1) and 3-step targets (n_steps: 3). Seeds 0-4:
+# IQM -0.547, median -0.4715. Held out (seeds 5-9): running.
 sb3_bnaf/TargetProblem-v0:
   n_timesteps: 100000
   policy: 'MlpPolicy'
@@ -42,3 +42,4 @@ sb3_bnaf/TargetProblem-v0:
   policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
   noise_greedy_every: 5
   model_actions: 1
+  n_steps: 3

@@ -27,6 +27,16 @@
 # improved late (seed 0 at episode 880, seed 1 at 780 and 960). inspect_run.py: the deployed copies at a bound on
 # 13 % and 14 % of the steps, control cost 0.0046 and 0.0079 (the optimal 0.0015), terminal reward -0.1075 and
 # -0.2597 (the miss of the target is the gap); the online networks at episode 1000 are worse (-0.249, -3.254).
+# Seeds 2-4 (the same machine and form): seed 2 -1.9094 (TV 14.1; the preset's -2.669), seed 3 -0.9024 (TV 9.5; the
+# preset's -2.035), seed 4 -0.4715 (TV 10.8; the preset's -0.440). The kept copies improve to the end of the budget
+# (seed 2 at episode 1000, seed 3 at 980). inspect_run.py (return_parts_target_n_steps.md): terminal rewards -1.905,
+# -0.892, -0.465, control cost 0.005-0.011. Over seeds 0-4: median -0.4715 (the preset's -1.024), IQM -0.5472
+# (scipy's trim_mean(0.25): the mean of -0.2676, -0.4715, -0.9024) against the preset's -1.166: **it is chosen** and
+# becomes the target problem's third preset in hyperparams/improved/naf.yml. Seeds 5-9 run once
+# (heldout_target_n3_seed<N>.csv), queued when seed 4 had ended.
+# Report over seeds 0-4:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/target_n_steps.yml \
+#       --seeds 0,1,2,3,4 --only naf:sb3_bnaf/TargetProblem-v0 --out docs/benchmark/screening/target_n_steps/TARGET_N_STEPS.md
 preset:
   csv: tma_ma1.csv
   settings: "the target problem's preset: hyperparams/improved/naf.yml (keep_best_greedy, noise_greedy_every 5, model_actions 1)"
