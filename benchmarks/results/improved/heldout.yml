@@ -66,7 +66,15 @@
 #   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
 #                                                                                     (heldout_pendulum_act)
 # Result: -0.1667, -0.1303, -0.1504, -0.1574, -0.1364 (median -0.1504, gap 0.118; TV median 44.0, 3.70 x the optimal).
-# It is the pendulum's preset now (`preset: true`); pendulum_csm1e-3 stays as the record.
+# It was the pendulum's preset then; pendulum_act stays as the record.
+# The pendulum's sixth choice (pendulum_round16.yml: hjb_weight 0.3 and centre_penalty 1e-4 from the run's middle,
+# centre_penalty_start 0.5, on the fifth preset), run once after the choice (2026-12-23 sixteenth session, the 2-core
+# AMD EPYC VM, family 25 model 1, Zen 3, AVX2), one seed per core and CSV (heldout_pendulum_p16_seed<N>.csv,
+# concatenated; the runs took the settings by --hyperparams on the file of the time, which is today's file):
+#   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
+#                                                                                     (heldout_pendulum_p16)
+# Result: -0.1786, -0.8157, -0.1360, -0.1374, -0.1375 (median -0.1375, gap 0.105; IQM -0.1512; TV median 27.6, 2.32 x
+# the optimal). It is the pendulum's preset now (`preset: true`); pendulum_act stays as the record.
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
@@ -155,5 +163,8 @@ pendulum_csm1e-3:
   settings: "the fourth pendulum preset (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1, create_graph=True, centre_smoothness: 0.001)"
 pendulum_act:
   csv: heldout_pendulum_act.csv
-  settings: "hyperparams/improved/gb_bnaf.yml (the fourth preset with activation_fn=nn.Tanh)"
+  settings: "the fifth pendulum preset (the fourth with activation_fn=nn.Tanh)"
+pendulum_p16:
+  csv: heldout_pendulum_p16.csv
+  settings: "hyperparams/improved/gb_bnaf.yml (the fifth preset with hjb_weight: 0.3, centre_penalty: 1e-4 from the run's middle)"
   preset: true
