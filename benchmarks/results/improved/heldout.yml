@@ -75,6 +75,13 @@
 #                                                                                     (heldout_pendulum_p16)
 # Result: -0.1786, -0.8157, -0.1360, -0.1374, -0.1375 (median -0.1375, gap 0.105; IQM -0.1512; TV median 27.6, 2.32 x
 # the optimal). It is the pendulum's preset now (`preset: true`); pendulum_act stays as the record.
+# The target problem's third choice (target_n_steps.yml: n_steps 3 on its second preset), run once after the choice
+# (2026-12-23, the same Zen 3 VM), one seed per core and CSV (heldout_target_n3_seed<N>.csv, concatenated; the runs
+# took n_steps by --hyperparams on the file of the time, which is today's file):
+#   --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds N --torch-compile --conf-file hyperparams/improved/naf.yml
+#                                                                                     (heldout_target_n3)
+# Result: -0.0714, -2.2791, -1.3486, -0.6192, -1.1016 (median -1.1016, gap 1.100; IQM -1.023; TV median 15.5). It is
+# the target problem's preset now (`preset: true`); target_ma1 stays as the record.
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
@@ -153,8 +160,7 @@ pendulum_hjb:
   settings: "the second pendulum preset (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1)"
 target_ma1:
   csv: heldout_target_ma1.csv
-  settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5, keep_best_greedy=True, model_actions: 1)"
-  preset: true
+  settings: "the target problem's second preset (noise_greedy_every: 5, keep_best_greedy=True, model_actions: 1)"
 pendulum_csm:
   csv: heldout_pendulum_csm.csv
   settings: "the third pendulum preset (noise_greedy_every: 5, keep_best_greedy=True, hjb_weight: 0.1, create_graph=True, centre_smoothness: 0.0001)"
@@ -167,4 +173,8 @@ pendulum_act:
 pendulum_p16:
   csv: heldout_pendulum_p16.csv
   settings: "hyperparams/improved/gb_bnaf.yml (the fifth preset with hjb_weight: 0.3, centre_penalty: 1e-4 from the run's middle)"
+  preset: true
+target_n3:
+  csv: heldout_target_n3.csv
+  settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5, keep_best_greedy=True, model_actions: 1, n_steps: 3)"
   preset: true
