@@ -13,6 +13,16 @@
 # (pabl_<name>.csv: seeds 0-1 concatenated). Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/ablation_pendulum.yml --seeds 0,1 \
 #       --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/improved/ablation_pendulum/ABLATION_PENDULUM.md
+# The sixth preset (2026-12-23 sixteenth session) changed hjb_weight to 0.3 and added the centre penalty 1e-4 from the
+# run's middle; its two new options alone on the authors' settings ran on the 2-core AMD EPYC VM (family 25 model 1,
+# Zen 3, AVX2), one core per run, with --seeds 0 and --seeds 1:
+#   python -m sb3_bnaf.benchmark --workers 1 --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N \
+#       --hyperparams hjb_weight:0.3 \
+#       --csv benchmarks/results/improved/pabl_hjb0.3_seedN.csv --runs-dir benchmarks/runs/improved/pabl_hjb0.3_seedN
+#   the same with --hyperparams centre_penalty:0.0001 centre_penalty_start:0.5 \
+#       "policy_kwargs:dict(net_arch=[256,128],create_graph=True)"   (pabl_cp1e-4s0.5_seedN.csv; the penalty reaches
+#       GB-BNAF's centre only with create_graph=True, so the two are one option here)
+# All of them together is the sixth preset's seeds 0-1 (p16_hjb0.3_cp1e-4_start0.5.csv).
 paper:
   csv: ../paper.csv
   settings: "the authors' (hyperparams/gb_bnaf.yml)"
@@ -37,3 +47,12 @@ select_hjb_csm:
 all_four:
   csv: pact_tanh.csv
   settings: "keep_best_greedy, hjb_weight: 0.1, centre_smoothness: 0.001 and Tanh (the fifth preset)"
+hjb0.3_alone:
+  csv: pabl_hjb0.3.csv
+  settings: "hjb_weight: 0.3 alone"
+cp_middle_alone:
+  csv: pabl_cp1e-4s0.5.csv
+  settings: "centre_penalty: 1e-4 from the run's middle (centre_penalty_start: 0.5, with create_graph=True) alone"
+all_six:
+  csv: p16_hjb0.3_cp1e-4_start0.5.csv
+  settings: "keep_best_greedy, hjb_weight: 0.3, centre_smoothness: 0.001, Tanh and centre_penalty: 1e-4 from the run's middle (the sixth preset)"

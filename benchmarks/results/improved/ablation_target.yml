@@ -9,6 +9,12 @@
 # (tabl_ma1.csv: seeds 0-1 concatenated). Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/ablation_target.yml --seeds 0,1 \
 #       --only naf:sb3_bnaf/TargetProblem-v0 --out docs/benchmark/improved/ablation_target/ABLATION_TARGET.md
+# The third preset (2026-12-23 sixteenth session) added n_steps: 3; alone on the authors' settings it ran on the
+# 2-core AMD EPYC VM (family 25 model 1, Zen 3, AVX2), one core per run, with --seeds 0 and --seeds 1:
+#   python -m sb3_bnaf.benchmark --workers 1 --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds N --torch-compile \
+#       --hyperparams n_steps:3 \
+#       --csv benchmarks/results/improved/tabl_n3_seedN.csv --runs-dir benchmarks/runs/improved/tabl_n3_seedN
+# (tabl_n3.csv: seeds 0-1 concatenated). All three together is the third preset's seeds 0-1 (tns_n3.csv).
 paper:
   csv: ../paper.csv
   settings: "the authors' (hyperparams/naf.yml)"
@@ -21,3 +27,9 @@ ma1_alone:
 both:
   csv: tma_ma1.csv
   settings: "keep_best_greedy and model_actions: 1 (the second preset)"
+n3_alone:
+  csv: tabl_n3.csv
+  settings: "n_steps: 3 alone"
+all_three:
+  csv: tns_n3.csv
+  settings: "keep_best_greedy, model_actions: 1 and n_steps: 3 (the third preset)"
