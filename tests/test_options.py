@@ -13,6 +13,7 @@ from theorem3 import THEOREM3
 from torch.nn import functional as F
 
 from sb3_bnaf import BNAF, GBBNAF, NAF, RBBNAF
+from sb3_bnaf.common import loss as loss_module
 from sb3_bnaf.common.hjb import HJBResidual
 from sb3_bnaf.common.loss import bellman_loss, compiled_loss_and_gradients
 from sb3_bnaf.common.model_actions import ModelTransitions
@@ -189,6 +190,25 @@ def test_centre_penalty_start_keeps_the_penalty_off_for_that_fraction_of_the_run
     assert model._active_centre_penalty() == 0.5
     model.learn(200)  # a new run (reset_num_timesteps, learning_starts again): the fraction counts from its own start
     assert weights[136:] == weights[:136]
+
+
+def test_centre_penalty_start_reaches_the_compiled_update_and_is_saved(tmp_path):
+    # torch_compile=True takes the torch.func.grad path; recorded here around its uncompiled form (no compile).
+    model = BNAF(
+        "MlpPolicy", ENV_ID, seed=0, learning_starts=64, batch_size=64, centre_penalty=0.5, centre_penalty_start=0.5,
+        torch_compile=True,
+    )  # fmt: skip
+    weights = []
+
+    def recording(*args):
+        weights.append((model.num_timesteps, args[5]))  # (module, parameters, batch, gamma, loss, penalty, ...)
+        return loss_module.loss_and_gradients(*args)
+
+    model._loss_and_gradients = recording
+    model.learn(200)
+    assert weights == [(step, 0.0 if step < 100 else 0.5) for step in range(65, 201)]
+    model.save(tmp_path / "model")
+    assert BNAF.load(tmp_path / "model").centre_penalty_start == 0.5
 
 
 def test_centre_penalty_start_errors():

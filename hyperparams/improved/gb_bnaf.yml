@@ -7,7 +7,8 @@
 # Pendulum, the sixth choice (benchmarks/results/improved/pendulum_round16.yml): the best quiet episode's network
 # deployed (keep_best_greedy with noise_greedy_every 5), the HJB residual at weight 0.3, the centre's smoothness at
 # 1e-3 (it reaches V through create_graph), Tanh layers, and the centre penalty 1e-4 from the run's middle
-# (centre_penalty_start 0.5). Seeds 0-4: IQM -0.1390, median TV 27.2 (2.28 x the optimal). Held out (seeds 5-9): running.
+# (centre_penalty_start 0.5). Seeds 0-4: IQM -0.1390, median TV 27.2 (2.28 x the optimal). Held out (seeds 5-9):
+# median -0.1375 (gap 0.105, target 0.10), IQM -0.151, TV 2.32 x the optimal (target 3).
 sb3_bnaf/Pendulum-v0:
   n_timesteps: 50000
   policy: 'MlpPolicy'

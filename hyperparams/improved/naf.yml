@@ -25,7 +25,8 @@ sb3_bnaf/DubinsCar-v0:
 
 # Target problem, the third choice (benchmarks/results/improved/target_n_steps.yml): the same selection, Bellman
 # targets of one unplayed action per replayed state (model_actions: 1) and 3-step targets (n_steps: 3). Seeds 0-4:
-# IQM -0.547, median -0.4715. Held out (seeds 5-9): running.
+# IQM -0.547, median -0.4715. Held out (seeds 5-9): median -1.102 (gap 1.100, target 0.50), IQM -1.023, where the
+# first choice (`--hyperparams model_actions:0 n_steps:1`) had -0.787 on the same seeds.
 sb3_bnaf/TargetProblem-v0:
   n_timesteps: 100000
   policy: 'MlpPolicy'

@@ -1,5 +1,5 @@
 # The ablation of issue #17 on GB-BNAF / pendulum (the family's best there), seeds 0 and 1: each option of the fifth
-# preset (hyperparams/improved/gb_bnaf.yml) alone on the authors' settings (hyperparams/gb_bnaf.yml), the presets that
+# preset (hyperparams/improved/gb_bnaf.yml then; the sixth preset's two changes below) alone on the authors' settings (hyperparams/gb_bnaf.yml), the presets that
 # added them one at a time, and all four together (the fifth preset). keep_best_greedy needs the quiet episodes of
 # noise_greedy_every: 5, so the two are one option here; centre_smoothness reaches GB-BNAF's V only with
 # create_graph=True, so the two are one option too. The three runs not made before (2026-12-22 fourteenth session,
@@ -53,6 +53,6 @@ hjb0.3_alone:
 cp_middle_alone:
   csv: pabl_cp1e-4s0.5.csv
   settings: "centre_penalty: 1e-4 from the run's middle (centre_penalty_start: 0.5, with create_graph=True) alone"
-all_six:
+all_of_them:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "keep_best_greedy, hjb_weight: 0.3, centre_smoothness: 0.001, Tanh and centre_penalty: 1e-4 from the run's middle (the sixth preset)"

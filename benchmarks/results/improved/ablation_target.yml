@@ -1,5 +1,5 @@
 # The ablation of issue #17 on NAF / the target problem (the family's best there), seeds 0 and 1: the authors'
-# settings (hyperparams/naf.yml), each option of the second preset (hyperparams/improved/naf.yml) alone, and both.
+# settings (hyperparams/naf.yml), each option of the second preset (hyperparams/improved/naf.yml then) alone, and both; the third preset's below.
 # keep_best_greedy needs the quiet episodes of noise_greedy_every: 5, so the two are one option here. The run not
 # made before (2026-12-22 fourteenth session, the 2-core AMD EPYC VM, family 23 model 1, Zen 1, AVX2; one core per
 # run), with --seeds 0 and --seeds 1:

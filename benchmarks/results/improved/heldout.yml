@@ -70,14 +70,15 @@
 # The pendulum's sixth choice (pendulum_round16.yml: hjb_weight 0.3 and centre_penalty 1e-4 from the run's middle,
 # centre_penalty_start 0.5, on the fifth preset), run once after the choice (2026-12-23 sixteenth session, the 2-core
 # AMD EPYC VM, family 25 model 1, Zen 3, AVX2), one seed per core and CSV (heldout_pendulum_p16_seed<N>.csv,
-# concatenated; the runs took the settings by --hyperparams on the file of the time, which is today's file):
+# concatenated; they ran as --hyperparams hjb_weight:0.3 centre_penalty:0.0001 centre_penalty_start:0.5 on the fifth
+# preset's file, the same entry):
 #   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
 #                                                                                     (heldout_pendulum_p16)
 # Result: -0.1786, -0.8157, -0.1360, -0.1374, -0.1375 (median -0.1375, gap 0.105; IQM -0.1512; TV median 27.6, 2.32 x
 # the optimal). It is the pendulum's preset now (`preset: true`); pendulum_act stays as the record.
 # The target problem's third choice (target_n_steps.yml: n_steps 3 on its second preset), run once after the choice
 # (2026-12-23, the same Zen 3 VM), one seed per core and CSV (heldout_target_n3_seed<N>.csv, concatenated; the runs
-# took n_steps by --hyperparams on the file of the time, which is today's file):
+# ran as --hyperparams n_steps:3 on the second preset's file, the same entry):
 #   --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds N --torch-compile --conf-file hyperparams/improved/naf.yml
 #                                                                                     (heldout_target_n3)
 # Result: -0.0714, -2.2791, -1.3486, -0.6192, -1.1016 (median -1.1016, gap 1.100; IQM -1.023; TV median 15.5). It is

@@ -28,7 +28,7 @@
 # Screen result (2026-12-23, the 2-core AMD EPYC VM (family 25 model 1, Zen 3, AVX2), one core per run, about 8.5
 # minutes a run; episode 1000, the deployed copy): seed 0 -0.1244 (TV 17.2; the preset's -0.1528, TV 48.9), seed 1
 # -0.1237 (TV 45.4; the preset's -0.1043, TV 37.2), mean -0.1240 against -0.1286: it passes (on the return) and goes
-# on to seeds 2-4, which started at once. Until episode 500 each run is hjb0.3's of round 15 (the same seed 0 return
+# on to seeds 2-4 (seeds 2-3 started at once, seed 4 after them). Until episode 500 each run is hjb0.3's of round 15 (the same seed 0 return
 # -0.1386, TV 47.6, kept from episode 380); both improved after the penalty started: seed 0 -0.1244 at episode 820,
 # seed 1 -0.1497 at 800 and -0.1237 at 920. inspect_run.py (return_parts_round16.md): the deployed copies at a bound on
 # 42 % and 18 % of the steps, control cost 0.116 and 0.106, terminal reward -0.008 and -0.017.
