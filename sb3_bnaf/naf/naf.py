@@ -331,31 +331,16 @@ class NAF(OffPolicyAlgorithm):
         # False) would get a gradient and be stepped, so then autograd's backward() does it.
         if self._loss_and_gradients is not None and all(p.requires_grad for p in self._params):
             loss, parts, gradients = self._loss_and_gradients(
-                self._bellman_loss_module,
-                tuple(p.detach() for p in self._params),
-                replay_data,
-                self.gamma,
-                self.loss,
-                self._active_centre_penalty(),
-                self.target_value_max,
-                self.centre_smoothness,
-            )
+                self._bellman_loss_module, tuple(p.detach() for p in self._params), replay_data, self.gamma, self.loss,
+                self._active_centre_penalty(), self.target_value_max, self.centre_smoothness,
+            )  # fmt: skip
             for parameter, gradient in zip(self._params, gradients):
                 parameter.grad = gradient
             return loss, parts
         loss, parts = self._loss_function(
-            self.q_net,
-            self.q_net_target,
-            replay_data,
-            self.gamma,
-            self.loss,
-            self._active_centre_penalty(),
-            self._hjb,
-            self.hjb_weight,
-            self._model_transitions,
-            self.target_value_max,
-            self.centre_smoothness,
-        )
+            self.q_net, self.q_net_target, replay_data, self.gamma, self.loss, self._active_centre_penalty(),
+            self._hjb, self.hjb_weight, self._model_transitions, self.target_value_max, self.centre_smoothness,
+        )  # fmt: skip
         self.policy.optimizer.zero_grad(set_to_none=True)
         loss.backward()
         return loss, parts
