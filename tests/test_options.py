@@ -174,16 +174,25 @@ def test_centre_penalty_errors():
         BNAF("MlpPolicy", ENV_ID, centre_penalty=-0.1)
 
 
-def test_centre_penalty_start_keeps_the_penalty_off_for_that_fraction_of_the_run():
-    model = BNAF("MlpPolicy", ENV_ID, seed=0, learning_starts=64, batch_size=64, centre_penalty=0.5, centre_penalty_start=0.5)
-    weights = []  # (environment steps so far, the penalty the update's loss got)
-    loss_function = model._loss_function
+def recorded_penalties(model, attribute: str, function) -> list[tuple[int, float]]:
+    """Make ``model.<attribute>`` call ``function`` and note (environment steps so far, the penalty it got) per update.
+
+    Both loss paths take the penalty as their sixth argument: bellman_loss(q_net, q_net_target, batch, gamma, loss,
+    penalty, ...) and loss_and_gradients(module, parameters, batch, gamma, loss, penalty, ...).
+    """
+    weights = []
 
     def recording(*args):
-        weights.append((model.num_timesteps, args[5]))  # bellman_loss(q_net, q_net_target, batch, gamma, loss, penalty, ...)
-        return loss_function(*args)
+        weights.append((model.num_timesteps, args[5]))
+        return function(*args)
 
-    model._loss_function = recording
+    setattr(model, attribute, recording)
+    return weights
+
+
+def test_centre_penalty_start_keeps_the_penalty_off_for_that_fraction_of_the_run():
+    model = BNAF("MlpPolicy", ENV_ID, seed=0, learning_starts=64, batch_size=64, centre_penalty=0.5, centre_penalty_start=0.5)
+    weights = recorded_penalties(model, "_loss_function", model._loss_function)
     model.learn(200)
     # One update after each step from learning_starts on; on from half of learn(200)'s steps, i.e. from step 100.
     assert weights == [(step, 0.0 if step < 100 else 0.5) for step in range(65, 201)]
@@ -198,13 +207,7 @@ def test_centre_penalty_start_reaches_the_compiled_update_and_is_saved(tmp_path)
         "MlpPolicy", ENV_ID, seed=0, learning_starts=64, batch_size=64, centre_penalty=0.5, centre_penalty_start=0.5,
         torch_compile=True,
     )  # fmt: skip
-    weights = []
-
-    def recording(*args):
-        weights.append((model.num_timesteps, args[5]))  # (module, parameters, batch, gamma, loss, penalty, ...)
-        return loss_module.loss_and_gradients(*args)
-
-    model._loss_and_gradients = recording
+    weights = recorded_penalties(model, "_loss_and_gradients", loss_module.loss_and_gradients)
     model.learn(200)
     assert weights == [(step, 0.0 if step < 100 else 0.5) for step in range(65, 201)]
     model.save(tmp_path / "model")
