@@ -1,0 +1,38 @@
+# The pendulum, seventeenth session (issue #17, 2026-12-24): two candidates on top of the sixth preset (GB-BNAF:
+# keep_best_greedy, noise_greedy_every 5, hjb_weight 0.3, centre_smoothness 1e-3 with create_graph, Tanh layers,
+# centre_penalty 1e-4 from the run's middle; hyperparams/improved/gb_bnaf.yml), whose held-out gap is 0.105 (target
+# 0.10: missed by 0.005) and TV 2.32 x the optimal (target 3: met).
+# What motivates them (seeds 0-4 only, pendulum_round16.yml and return_parts_round16.md):
+#   hjb0.1: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams hjb_weight:0.1
+#     round 16's pre-registered second candidate (the penalty from the middle on the fifth preset's hjb_weight 0.1),
+#     never run: seed 2 of the sixth preset is stuck at -1.2370 from episode 120, before the penalty starts, under
+#     hjb_weight 0.3 (the fifth preset, at 0.1, had -0.2412 there at episode 500).
+#   cp1e-3: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_penalty:0.001
+#     the deployed copies of seeds 0, 1, 3, 4 pay 0.087-0.152 for control (the optimal 0.032) and sit at a bound on
+#     18-42 % of the steps; the gap is the control cost. The penalty at 1e-3 from the start kept seed 1 from swinging
+#     up (the fourteenth session); from the middle the swing-up is learned first, and a tenfold weight pulls the centre
+#     into U harder.
+# Screen: seeds 0 and 1, 1000 episodes, one core and one CSV per seed (p17_<name>_seed<N>.csv; p17_<name>.csv is
+# their concatenation), e.g.
+#   python -m sb3_bnaf.benchmark --workers 1 --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds 0 \
+#       --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams hjb_weight:0.1 \
+#       --csv benchmarks/results/improved/p17_hjb0.1_seed0.csv --runs-dir benchmarks/runs/improved/p17_hjb0.1_seed0
+# Machine: the 2-core AMD EPYC VM of family 26 model 2 (Zen 5, AVX-512). Checked before the rule (2026-12-24): the
+# sixth preset's seed 0 run here, natively and with ATEN_CPU_CAPABILITY=avx2, gave the Zen 3 run's evaluations to
+# the printed digits through episode 220 (then stopped), so the presets' numbers below, from Zen 3, are comparable.
+# The rule, written and committed before any of the runs started. The sixth preset (p16_hjb0.3_cp1e-4_start0.5.csv)
+# on seeds 0-1: -0.1244, -0.1237 (mean -0.1240), TV 17.2, 45.4; on seeds 0-4 IQM -0.1390, median TV 27.2. The
+# chattering target is TV <= 35.8 (3 x the optimal 11.92).
+# * Screen: a candidate passes if its mean final greedy return (episode 1000, the deployed copy) over seeds 0-1 is
+#   above -0.1240. If both pass, only the one with the higher mean goes on to seeds 2-4 (the session's compute).
+# * Choice (seeds 0-4): it becomes the pendulum's preset if its IQM over seeds 0-4 is above -0.1390 with a median TV
+#   <= 35.8. Then seeds 5-9, once (heldout_pendulum_p17_seed<N>.csv).
+preset:
+  csv: p16_hjb0.3_cp1e-4_start0.5.csv
+  settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
+hjb0.1:
+  csv: p17_hjb0.1.csv
+  settings: "the preset with hjb_weight: 0.1 (the penalty from the middle on the fifth preset)"
+cp1e-3:
+  csv: p17_cp1e-3.csv
+  settings: "the preset with centre_penalty: 1e-3 (from the run's middle)"
