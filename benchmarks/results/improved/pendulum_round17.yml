@@ -27,6 +27,20 @@
 #   above -0.1240. If both pass, only the one with the higher mean goes on to seeds 2-4 (the session's compute).
 # * Choice (seeds 0-4): it becomes the pendulum's preset if its IQM over seeds 0-4 is above -0.1390 with a median TV
 #   <= 35.8. Then seeds 5-9, once (heldout_pendulum_p17_seed<N>.csv).
+# Screen result (2026-12-24, the Zen 5 VM, one core per run, about 8-9 minutes a run; episode 1000, the deployed
+# copy): hjb0.1 seed 0 -0.1561 (TV 21.8), seed 1 -0.1464 (TV 47.2), mean -0.1512; cp1e-3 seed 0 -0.1386 (TV 47.6:
+# the kept copy of episode 380, from before the penalty starts, the same as round 15's hjb0.3 seed 0; no quiet
+# episode after the start was better), seed 1 -0.1856 (TV 34.3), mean -0.1621. Against the preset's -0.1240 both
+# fail the screen.
+# Amended after these four runs (they informed it; seeds 0-1 only), before any run of the next two candidates, under
+# the same screen and choice rules (p17_<name>_seed<N>.csv):
+#   start0.3: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_penalty_start:0.3
+#     the sixth preset's kept copies improve late after the penalty starts (seed 0 at episode 820, seed 1 at 920,
+#     seed 4 from 540 on); starting it at episode 300 gives the penalty 700 episodes instead of 500. The seeds' first
+#     passing -0.5 (the fifth preset: episodes 160, 100, 380, 720, 80; the sixth's seed 3 at 60-140) says most runs
+#     have swung up by then.
+#   cp3e-4: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_penalty:0.0003
+#     between the preset's 1e-4, whose kept copies improve after the start, and 1e-3, whose do not (above).
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
@@ -36,3 +50,9 @@ hjb0.1:
 cp1e-3:
   csv: p17_cp1e-3.csv
   settings: "the preset with centre_penalty: 1e-3 (from the run's middle)"
+start0.3:
+  csv: p17_start0.3.csv
+  settings: "the preset with centre_penalty_start: 0.3"
+cp3e-4:
+  csv: p17_cp3e-4.csv
+  settings: "the preset with centre_penalty: 3e-4 (from the run's middle)"
