@@ -20,6 +20,11 @@
 #   above -0.1898. If both pass, only the one with the higher mean goes on to seeds 2-4.
 # * Choice (seeds 0-4): it becomes the target problem's preset if its IQM over seeds 0-4 is above -0.547. Then
 #   seeds 5-9, once (heldout_target_t17_seed<N>.csv).
+# Screen, seed 0 (2026-12-24, the Zen 5 VM, one core per run, about 14 minutes a run; episode 1000, the deployed
+# copy): n5 -0.3864 (TV 14.1), n10 -0.0411 (TV 12.9; the preset's -0.1120). With seed 0 at -0.3864, n5's mean over
+# seeds 0-1 cannot be above -0.1898 (a return is never positive here), so it fails the screen whatever seed 1 gives:
+# its seed-1 run was stopped at the start (no row kept) and the core given to the next run. n10 passes if its seed 1
+# gives more than -0.3385.
 preset:
   csv: tns_n3.csv
   settings: "the target problem's third preset (hyperparams/improved/naf.yml: n_steps 3)"
