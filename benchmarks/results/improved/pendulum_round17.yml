@@ -41,6 +41,19 @@
 #     have swung up by then.
 #   cp3e-4: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams centre_penalty:0.0003
 #     between the preset's 1e-4, whose kept copies improve after the start, and 1e-3, whose do not (above).
+# start0.3 seed 0 (the same machine and form): -0.1917 (TV 23.8; the preset's -0.1244). Its mean over seeds 0-1 is
+# above -0.1240 only if seed 1 gives more than -0.0563, above every pendulum run of the project (the best -0.1043),
+# so its seed-1 run was stopped at once (no row kept) and the core given to cp3e-4: it fails.
+# cp3e-4 seed 0: -0.1386 (TV 47.6), the same kept copy as cp1e-3's (episode 380): no quiet episode after the start
+# beat it. At 3e-4 and 1e-3 seed 0 no longer improves after the penalty starts; at 1e-4 it did (to -0.1244).
+# Amended while cp3e-4 seed 1 ran (seeds 0-1 informed it), before any run of these two, under the same screen and
+# choice rules (p17_<name>_seed<N>.csv): two of the training settings that no pendulum choice has screened yet.
+#   batch256: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams batch_size:256
+#     the paper's own batch (section 5.4; the authors' runs 128): GB-BNAF's greedy action is clip(150 dV/dx2), and a
+#     gradient of V estimated on twice the transitions per update is less noisy.
+#   lrlin: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams learning_rate:lin_1e-3
+#     the Zoo's linear decay to 0 (OPTIONS.md: not screened on the pendulum): the kept copies improve late (episodes
+#     800-920), where the updates are then smaller and the quiet episodes' copies closer to each other.
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
@@ -56,3 +69,9 @@ start0.3:
 cp3e-4:
   csv: p17_cp3e-4.csv
   settings: "the preset with centre_penalty: 3e-4 (from the run's middle)"
+batch256:
+  csv: p17_batch256.csv
+  settings: "the preset with batch_size: 256"
+lrlin:
+  csv: p17_lrlin.csv
+  settings: "the preset with learning_rate: lin_1e-3"
