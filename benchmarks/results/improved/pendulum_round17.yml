@@ -54,6 +54,12 @@
 #   lrlin: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams learning_rate:lin_1e-3
 #     the Zoo's linear decay to 0 (OPTIONS.md: not screened on the pendulum): the kept copies improve late (episodes
 #     800-920), where the updates are then smaller and the quiet episodes' copies closer to each other.
+# Seed 0 of both (the same machine and form): batch256 -0.1224 (TV 44.2; the preset's -0.1244, TV 17.2; about 13
+# minutes a run), lrlin -0.1309 (TV 45.4). Seeds 1 run next: batch256 passes if its seed 1 gives more than -0.1256,
+# lrlin if more than -0.1171.
+# Amended before either seed-1 run ended (for the session's compute; round 16 had the same clause): if seeds 0-3 of
+# the candidate that goes on already decide the choice whatever seed 4 gives, seeds 5-9 may be queued while seed 4
+# runs.
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
