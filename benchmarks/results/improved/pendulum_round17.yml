@@ -60,6 +60,13 @@
 # Amended before either seed-1 run ended (for the session's compute; round 16 had the same clause): if seeds 0-3 of
 # the candidate that goes on already decide the choice whatever seed 4 gives, seeds 5-9 may be queued while seed 4
 # runs.
+# Seeds 1 (the same machine and form): batch256 -0.1470 (TV 29.6), mean -0.1347; lrlin -0.1733 (TV 33.0), mean
+# -0.1521. Against -0.1240 both fail the screen (batch256's seed-2 run, started at once to save time in case it
+# passed, was stopped and its rows deleted). **No candidate of round 17 passes the screen; the sixth preset stays.**
+# Every candidate's seeds 0-1 lie in -0.122 to -0.192; the preset's -0.1244 and -0.1237 are its two best seeds of
+# five (seeds 2-4: -1.1575, -0.1604, -0.1323), so a screen against them is a high bar.
+# A check of this machine (2026-12-24, after the screen): the sixth preset's seed 0, run here to the end
+# (repro_p16_seed0.csv), against the Zen 3 run's -0.1244: see the last lines of this file.
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"

@@ -25,6 +25,17 @@
 # seeds 0-1 cannot be above -0.1898 (a return is never positive here), so it fails the screen whatever seed 1 gives:
 # its seed-1 run was stopped at the start (no row kept) and the core given to the next run. n10 passes if its seed 1
 # gives more than -0.3385.
+# n10 seed 1 (the same machine and form): -1.4020 (TV 9.0; the preset's -0.2676), mean -0.7216 against -0.1898: it
+# fails. The kept copy is at a bound on all 100 steps (inspect_run.py: control cost 0.0191, terminal reward
+# -1.3829; the online network's V(z) -3.01 where its return is -5.12). **No candidate of round 17 passes; the third
+# preset stays.**
+# Registered after these runs (seeds 0-1 informed it), before its run, for a later session's screen (this session
+# has compute for seed 0 only, recorded as t17_twin_seed0.csv; the screen needs seed 1 too, same rule):
+#   twin: --torch-compile --conf-file hyperparams/improved/naf.yml \
+#       --hyperparams policy_kwargs:"'dict(net_arch=[256, 128], keep_best_greedy=True, n_value_networks=2)'"
+#     clipped double V (OPTIONS.md), never screened on the target problem: n10 seed 1's online critic and the
+#     preset's kept copies that end on a bound (100 % of the steps) are policies whose critic rates them above
+#     their return.
 preset:
   csv: tns_n3.csv
   settings: "the target problem's third preset (hyperparams/improved/naf.yml: n_steps 3)"
