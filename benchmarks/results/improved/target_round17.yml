@@ -20,22 +20,27 @@
 #   above -0.1898. If both pass, only the one with the higher mean goes on to seeds 2-4.
 # * Choice (seeds 0-4): it becomes the target problem's preset if its IQM over seeds 0-4 is above -0.547. Then
 #   seeds 5-9, once (heldout_target_t17_seed<N>.csv).
-# Screen, seed 0 (2026-12-24, the Zen 5 VM, one core per run, about 14 minutes a run; episode 1000, the deployed
-# copy): n5 -0.3864 (TV 14.1), n10 -0.0411 (TV 12.9; the preset's -0.1120). With seed 0 at -0.3864, n5's mean over
-# seeds 0-1 cannot be above -0.1898 (a return is never positive here), so it fails the screen whatever seed 1 gives:
-# its seed-1 run was stopped at the start (no row kept) and the core given to the next run. n10 passes if its seed 1
-# gives more than -0.3385.
-# n10 seed 1 (the same machine and form): -1.4020 (TV 9.0; the preset's -0.2676), mean -0.7216 against -0.1898: it
-# fails. The kept copy is at a bound on all 100 steps (inspect_run.py: control cost 0.0191, terminal reward
-# -1.3829; the online network's V(z) -3.01 where its return is -5.12). **No candidate of round 17 passes; the third
-# preset stays.**
-# Registered after these runs (seeds 0-1 informed it), before its run, for a later session's screen (this session
-# has compute for seed 0 only, recorded as t17_twin_seed0.csv; the screen needs seed 1 too, same rule):
+# Screen, seed 0 (2026-12-24, the Zen 5 VM, one core per run, about 10-15 minutes a run; episode 1000, the deployed
+# copy): n5 -0.0411 (TV 12.9; the preset's -0.1120), n10 -0.3864 (TV 14.1).
+# CORRECTION. The first version of this paragraph (commit "Target round 17: n_steps 5 fails the screen on seed 0
+# alone") swapped the two seed-0 results: the two CSVs' last rows were printed in the shell's glob order
+# (t17_n10_... before t17_n5_...) and read in the opposite one. On that misreading n5 was declared failed, its seed-1
+# run stopped at its start, and n10's seed 1 was run as the live candidate. The rows above are the runs' own (each
+# log prints its n_steps). What the rule says on the correct reading:
+# * n10: seed 1 -1.4020 (TV 9.0; the preset's -0.2676), mean -0.8942 against -0.1898: it fails. Its kept copy on
+#   seed 1 is at a bound on all 100 steps (inspect_run.py: control cost 0.0191, terminal reward -1.3829; the online
+#   network's V(z) -3.01 where its return is -5.12).
+# * n5: passes if its seed 1 gives more than -0.3385. Its seed 1 was started when the error was found (2026-12-24
+#   01:21), and its seed 2 once a core was free, before the screen's result (to save time; used only if it passes).
+#   The clipped double V candidate registered in the misread version (twin, below) had run 120 episodes; it was
+#   stopped for n5's seed 1 and its rows deleted.
+# Amended before n5's seed-1 result (for the session's compute, as pendulum_round17.yml): if seeds 0-3 already decide
+# the choice whatever seed 4 gives, seeds 5-9 may be queued while seed 4 runs.
+# Registered for a later session's screen (the same rule), not run here:
 #   twin: --torch-compile --conf-file hyperparams/improved/naf.yml \
 #       --hyperparams policy_kwargs:"'dict(net_arch=[256, 128], keep_best_greedy=True, n_value_networks=2)'"
-#     clipped double V (OPTIONS.md), never screened on the target problem: n10 seed 1's online critic and the
-#     preset's kept copies that end on a bound (100 % of the steps) are policies whose critic rates them above
-#     their return.
+#     clipped double V (OPTIONS.md), never screened on the target problem: n10 seed 1's online critic rates the
+#     initial state 2.1 above the return its policy gets.
 preset:
   csv: tns_n3.csv
   settings: "the target problem's third preset (hyperparams/improved/naf.yml: n_steps 3)"
