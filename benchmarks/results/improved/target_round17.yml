@@ -41,6 +41,11 @@
 #       --hyperparams policy_kwargs:"'dict(net_arch=[256, 128], keep_best_greedy=True, n_value_networks=2)'"
 #     clipped double V (OPTIONS.md), never screened on the target problem: n10 seed 1's online critic rates the
 #     initial state 2.1 above the return its policy gets.
+# n5 seed 1 (the same machine and form): -0.0417 (TV 12.4; the preset's -0.2676), mean -0.0414 against -0.1898: **it
+# passes**, and seeds 2-4 run (seed 2 already running, seeds 3-4 queued at once). inspect_run.py: the deployed copies
+# of seeds 0 and 1 at a bound on 3 % and 0 % of the steps, control cost 0.0029 and 0.0040 (the optimal 0.0015),
+# terminal reward -0.0383 and -0.0377 (the preset's -0.1075 and -0.2597: return_parts_target_n_steps.md); their online
+# networks at episode 1000 -0.1544 and -0.3767. Seed 1's kept copy passed -0.05 at episode 560.
 preset:
   csv: tns_n3.csv
   settings: "the target problem's third preset (hyperparams/improved/naf.yml: n_steps 3)"
