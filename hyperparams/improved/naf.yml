@@ -23,10 +23,11 @@ sb3_bnaf/DubinsCar-v0:
   policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
   noise_greedy_every: 5
 
-# Target problem, the third choice (benchmarks/results/improved/target_n_steps.yml): the same selection, Bellman
-# targets of one unplayed action per replayed state (model_actions: 1) and 3-step targets (n_steps: 3). Seeds 0-4:
-# IQM -0.547, median -0.4715. Held out (seeds 5-9): median -1.102 (gap 1.100, target 0.50), IQM -1.023, where the
-# first choice (`--hyperparams model_actions:0 n_steps:1`) had -0.787 on the same seeds.
+# Target problem, the fourth choice (benchmarks/results/improved/target_round17.yml): the same selection, Bellman
+# targets of one unplayed action per replayed state (model_actions: 1) and 5-step targets (n_steps: 5). Seeds 0-4:
+# -0.0411, -0.0417, -0.2455 and seeds 3-4 in target_round17.yml (the choice was decided before they ended). The third
+# choice (`--hyperparams n_steps:3`) had held out (seeds 5-9) median -1.102, the first (`--hyperparams
+# model_actions:0 n_steps:1`) -0.787; this one's held-out seeds: docs/benchmark/IMPROVED.md.
 sb3_bnaf/TargetProblem-v0:
   n_timesteps: 100000
   policy: 'MlpPolicy'
@@ -43,4 +44,4 @@ sb3_bnaf/TargetProblem-v0:
   policy_kwargs: "dict(net_arch=[256, 128], keep_best_greedy=True)"
   noise_greedy_every: 5
   model_actions: 1
-  n_steps: 3
+  n_steps: 5

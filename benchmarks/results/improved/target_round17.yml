@@ -46,6 +46,16 @@
 # of seeds 0 and 1 at a bound on 3 % and 0 % of the steps, control cost 0.0029 and 0.0040 (the optimal 0.0015),
 # terminal reward -0.0383 and -0.0377 (the preset's -0.1075 and -0.2597: return_parts_target_n_steps.md); their online
 # networks at episode 1000 -0.1544 and -0.3767. Seed 1's kept copy passed -0.05 at episode 560.
+# n5 seed 2 (the same machine and form): -0.2455 (TV 15.0; the preset's -1.9094). Seed 3 at episode 500: -0.9414.
+# The choice is decided here, whatever seeds 3 and 4 give: a keep_best_greedy run's evaluated return is its best
+# quiet episode's so far, so it never falls (checked on the 22 per-seed CSVs of tns_n3, t17, p16 and
+# heldout_target_n3: no evaluation after episode 0 below the one before it), seed 3 ends at -0.9414 or above, and
+# with seed 4 anywhere the IQM over seeds 0-4 is at least the mean of -0.9414, -0.2455 and -0.0417, -0.4095, above
+# -0.547. **n5 is chosen**: it becomes the target problem's fourth preset in hyperparams/improved/naf.yml (n_steps
+# 5). Seeds 5-9 are queued at once, once each (heldout_target_t17_seed<N>.csv), behind seed 4 (seed 3 running):
+#   python -m sb3_bnaf.benchmark --workers 1 --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds N --torch-compile \
+#       --conf-file hyperparams/improved/naf.yml --hyperparams n_steps:5 \
+#       --csv benchmarks/results/improved/heldout_target_t17_seedN.csv --runs-dir benchmarks/runs/improved/heldout_target_t17_seedN
 preset:
   csv: tns_n3.csv
   settings: "the target problem's third preset (hyperparams/improved/naf.yml: n_steps 3)"
