@@ -56,6 +56,14 @@
 #   python -m sb3_bnaf.benchmark --workers 1 --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds N --torch-compile \
 #       --conf-file hyperparams/improved/naf.yml --hyperparams n_steps:5 \
 #       --csv benchmarks/results/improved/heldout_target_t17_seedN.csv --runs-dir benchmarks/runs/improved/heldout_target_t17_seedN
+# Seeds 3-4 (the same machine and form): seed 3 -0.2600 (TV 16.7; the preset's -0.9024), seed 4 -0.0162 (TV 22.5;
+# the preset's -0.4715). Over seeds 0-4: -0.0411, -0.0417, -0.2455, -0.2600, -0.0162, median -0.0417 (the preset's
+# -0.4715), IQM -0.1094 (the mean of -0.2455, -0.0417, -0.0411) against -0.547; every seed better than the preset's.
+# inspect_run.py (return_parts_target_round17.md): the deployed copies' terminal rewards -0.011 to -0.253, control
+# cost 0.003-0.007.
+# Report over seeds 0-4 (n10's seeds 0-1 only):
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/target_round17.yml \
+#       --seeds 0,1,2,3,4 --only naf:sb3_bnaf/TargetProblem-v0 --out docs/benchmark/screening/target_round17/TARGET_ROUND17.md
 preset:
   csv: tns_n3.csv
   settings: "the target problem's third preset (hyperparams/improved/naf.yml: n_steps 3)"
