@@ -28,7 +28,7 @@
 # * Choice (seeds 0-4): it becomes the pendulum's preset if its IQM over seeds 0-4 is above -0.1390 with a median TV
 #   <= 35.8. Then seeds 5-9, once (heldout_pendulum_p17_seed<N>.csv).
 # Screen result (2026-12-24, the Zen 5 VM, one core per run, about 8-9 minutes a run; episode 1000, the deployed
-# copy): hjb0.1 seed 0 -0.1561 (TV 21.8), seed 1 -0.1464 (TV 47.2), mean -0.1512; cp1e-3 seed 0 -0.1386 (TV 47.6:
+# copy): hjb0.1 seed 0 -0.1561 (TV 21.8), seed 1 -0.1464 (TV 47.2), mean -0.1513; cp1e-3 seed 0 -0.1386 (TV 47.6:
 # the kept copy of episode 380, from before the penalty starts, the same as round 15's hjb0.3 seed 0; no quiet
 # episode after the start was better), seed 1 -0.1856 (TV 34.3), mean -0.1621. Against the preset's -0.1240 both
 # fail the screen.
@@ -62,7 +62,7 @@
 # runs.
 # Seeds 1 (the same machine and form): batch256 -0.1470 (TV 29.6), mean -0.1347; lrlin -0.1733 (TV 33.0), mean
 # -0.1521. Against -0.1240 both fail the screen (batch256's seed-2 run, started at once to save time in case it
-# passed, was stopped and its rows deleted). **No candidate of round 17 passes the screen; the sixth preset stays.**
+# passed, was stopped and its rows deleted). **No pendulum candidate of round 17 passes the screen; the sixth preset stays.**
 # Every candidate's seeds 0-1 lie in -0.122 to -0.192; the preset's -0.1244 and -0.1237 are its two best seeds of
 # five (seeds 2-4: -1.1575, -0.1604, -0.1323), so a screen against them is a high bar.
 # A check of this machine (2026-12-24, after the screen): the sixth preset's seed 0, run here to the end

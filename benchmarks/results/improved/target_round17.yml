@@ -22,15 +22,16 @@
 #   seeds 5-9, once (heldout_target_t17_seed<N>.csv).
 # Screen, seed 0 (2026-12-24, the Zen 5 VM, one core per run, about 10-15 minutes a run; episode 1000, the deployed
 # copy): n5 -0.0411 (TV 12.9; the preset's -0.1120), n10 -0.3864 (TV 14.1).
-# CORRECTION. The first version of this paragraph (commit "Target round 17: n_steps 5 fails the screen on seed 0
-# alone") swapped the two seed-0 results: the two CSVs' last rows were printed in the shell's glob order
+# CORRECTION. The first version of this paragraph (commit b28372d, "Target round 17: n_steps 5 fails the screen on
+# seed 0 alone"; commit c17c3c6's message "n_steps 10 (-0.7216) fail" carries the same misreading, a mean of n10's
+# seed 1 and n5's seed 0) swapped the two seed-0 results: the two CSVs' last rows were printed in the shell's glob order
 # (t17_n10_... before t17_n5_...) and read in the opposite one. On that misreading n5 was declared failed, its seed-1
 # run stopped at its start, and n10's seed 1 was run as the live candidate. The rows above are the runs' own (each
 # log prints its n_steps). What the rule says on the correct reading:
 # * n10: seed 1 -1.4020 (TV 9.0; the preset's -0.2676), mean -0.8942 against -0.1898: it fails. Its kept copy on
 #   seed 1 is at a bound on all 100 steps (inspect_run.py: control cost 0.0191, terminal reward -1.3829; the online
 #   network's V(z) -3.01 where its return is -5.12).
-# * n5: passes if its seed 1 gives more than -0.3385. Its seed 1 was started when the error was found (2026-12-24
+# * n5: passes if its seed 1 gives more than -0.3386. Its seed 1 was started when the error was found (2026-12-24
 #   01:21), and its seed 2 once a core was free, before the screen's result (to save time; used only if it passes).
 #   The clipped double V candidate registered in the misread version (twin, below) had run 120 episodes; it was
 #   stopped for n5's seed 1 and its rows deleted.
