@@ -81,8 +81,14 @@
 # ran as --hyperparams n_steps:3 on the second preset's file, the same entry):
 #   --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds N --torch-compile --conf-file hyperparams/improved/naf.yml
 #                                                                                     (heldout_target_n3)
-# Result: -0.0714, -2.2791, -1.3486, -0.6192, -1.1016 (median -1.1016, gap 1.100; IQM -1.023; TV median 15.5). It is
-# the target problem's preset now (`preset: true`); target_ma1 stays as the record.
+# Result: -0.0714, -2.2791, -1.3486, -0.6192, -1.1016 (median -1.1016, gap 1.100; IQM -1.023; TV median 15.5). It was
+# the target problem's preset then; target_ma1 and target_n3 stay as the record.
+# The target problem's fourth choice (target_round17.yml: n_steps 5 on its third preset), run once after the choice
+# (2026-12-24 seventeenth session, the 2-core AMD EPYC VM, family 26 model 2, Zen 5), one seed per core and CSV
+# (heldout_target_t17_seed<N>.csv, concatenated; they ran as --hyperparams n_steps:5 on the file, the same entry):
+#   --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds N --torch-compile --conf-file hyperparams/improved/naf.yml
+#                                                                                     (heldout_target_t17)
+# Result: RESULT_T17. It is the target problem's preset now (`preset: true`).
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
@@ -177,5 +183,8 @@ pendulum_p16:
   preset: true
 target_n3:
   csv: heldout_target_n3.csv
-  settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5, keep_best_greedy=True, model_actions: 1, n_steps: 3)"
+  settings: "the target problem's third preset (noise_greedy_every: 5, keep_best_greedy=True, model_actions: 1, n_steps: 3)"
+target_t17:
+  csv: heldout_target_t17.csv
+  settings: "hyperparams/improved/naf.yml (noise_greedy_every: 5, keep_best_greedy=True, model_actions: 1, n_steps: 5)"
   preset: true
