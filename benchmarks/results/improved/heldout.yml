@@ -88,7 +88,7 @@
 # (heldout_target_t17_seed<N>.csv, concatenated; they ran as --hyperparams n_steps:5 on the file, the same entry):
 #   --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds N --torch-compile --conf-file hyperparams/improved/naf.yml
 #                                                                                     (heldout_target_t17)
-# Result: RESULT_T17. It is the target problem's preset now (`preset: true`).
+# Result: -2.0289, -0.2439, -0.0258, -0.4396, -0.2025 (median -0.2439; IQM -0.295; TV median 17.7, 3.76 x the optimal). It is the target problem's preset now (`preset: true`).
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
