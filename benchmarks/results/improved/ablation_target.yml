@@ -15,6 +15,9 @@
 #       --hyperparams n_steps:3 \
 #       --csv benchmarks/results/improved/tabl_n3_seedN.csv --runs-dir benchmarks/runs/improved/tabl_n3_seedN
 # (tabl_n3.csv: seeds 0-1 concatenated). All three together is the third preset's seeds 0-1 (tns_n3.csv).
+# The fourth preset (2026-12-24 seventeenth session) has n_steps: 5 instead; alone on the authors' settings it ran on
+# the 2-core AMD EPYC VM (family 26 model 2, Zen 5), the same command with --hyperparams n_steps:5 (tabl_n5_seedN.csv,
+# tabl_n5.csv). All three with it is the fourth preset's seeds 0-1 (t17_n5.csv).
 paper:
   csv: ../paper.csv
   settings: "the authors' (hyperparams/naf.yml)"
@@ -33,3 +36,9 @@ n3_alone:
 all_three:
   csv: tns_n3.csv
   settings: "keep_best_greedy, model_actions: 1 and n_steps: 3 (the third preset)"
+n5_alone:
+  csv: tabl_n5.csv
+  settings: "n_steps: 5 alone"
+all_three_n5:
+  csv: t17_n5.csv
+  settings: "keep_best_greedy, model_actions: 1 and n_steps: 5 (the fourth preset)"
