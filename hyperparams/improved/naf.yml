@@ -26,10 +26,9 @@ sb3_bnaf/DubinsCar-v0:
 # Target problem, the fourth choice (benchmarks/results/improved/target_round17.yml): the same selection, Bellman
 # targets of one unplayed action per replayed state (model_actions: 1) and 5-step targets (n_steps: 5). Seeds 0-4:
 # -0.0411, -0.0417, -0.2455, -0.2600, -0.0162 (IQM -0.1094, median -0.0417; the choice was decided before seeds 3-4
-# ended). The third
-# choice (`--hyperparams n_steps:3`) had held out (seeds 5-9) median -1.102, the first (`--hyperparams
-# model_actions:0 n_steps:1`) -0.787. Held out: -2.0289, -0.2439, -0.0258, -0.4396, -0.2025, median -0.2439 (gap 0.242,
-# target 0.50: met), IQM -0.295.
+# ended). Held out (seeds 5-9): -2.0289, -0.2439, -0.0258, -0.4396, -0.2025, median -0.2439 (gap 0.242, target 0.50:
+# met), IQM -0.295. The third choice (`--hyperparams n_steps:3`) had median -1.102 there, the first (`--hyperparams
+# model_actions:0 n_steps:1`) -0.787.
 sb3_bnaf/TargetProblem-v0:
   n_timesteps: 100000
   policy: 'MlpPolicy'

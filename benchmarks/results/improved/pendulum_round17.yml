@@ -67,7 +67,8 @@
 # five (seeds 2-4: -1.1575, -0.1604, -0.1323), so a screen against them is a high bar.
 # A check of this machine (2026-12-24, after the screen): the sixth preset's seed 0, run here to the end
 # (repro_p16_seed0.csv), against the Zen 3 run's -0.1244: see the last lines of this file.
-# The check's result: all 51 evaluations of repro_p16_seed0.csv (episodes 0-1000, return and TV to the printed six
+# The check's result (from benchmarks/results/improved/: diff <(cut -d, -f4- repro_p16_seed0.csv) \
+#   <(cut -d, -f4- p16_hjb0.3_cp1e-4_start0.5_seed0.csv) prints nothing): all 51 evaluations of repro_p16_seed0.csv (episodes 0-1000, return and TV to the printed six
 # decimals) are those of p16_hjb0.3_cp1e-4_start0.5_seed0.csv (Zen 3), final -0.124357 (TV 17.18): this machine
 # gives the Zen 3 runs, so the comparison with the preset's rows is like for like.
 preset:

@@ -52,6 +52,10 @@
 # quiet episode's so far, so it never falls (checked on the 22 per-seed CSVs of tns_n3, t17, p16 and
 # heldout_target_n3: no evaluation after episode 0 below the one before it), seed 3 ends at -0.9414 or above, and
 # with seed 4 anywhere the IQM over seeds 0-4 is at least the mean of -0.9414, -0.2455 and -0.0417, -0.4095, above
+# The monotonicity check, from the repository root (prints the files whose evaluations ever fall; none):
+#   python -c "import csv,glob; fs=[f for p in ('tns_n3','t17_*','p16_*','heldout_target_n3') for f in glob.glob(
+#     'benchmarks/results/improved/'+p+'_seed[0-9].csv')]; print(len(fs), [f for f in fs if (lambda r: any(b < a for a, b
+#     in zip(r, r[1:])))([float(x['greedy_return']) for x in csv.DictReader(open(f)) if x['episode'] != '0'])])"
 # -0.547. **n5 is chosen**: it becomes the target problem's fourth preset in hyperparams/improved/naf.yml (n_steps
 # 5). Seeds 5-9 are queued at once, once each (heldout_target_t17_seed<N>.csv), behind seed 4 (seed 3 running):
 #   python -m sb3_bnaf.benchmark --workers 1 --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds N --torch-compile \
