@@ -1,0 +1,43 @@
+# The pendulum, eighteenth session (issue #17, 2026-12-25): n-step targets and clipped double V on top of the sixth
+# preset (GB-BNAF: keep_best_greedy, noise_greedy_every 5, hjb_weight 0.3, centre_smoothness 1e-3 with create_graph,
+# Tanh layers, centre_penalty 1e-4 from the run's middle; hyperparams/improved/gb_bnaf.yml), whose held-out gap is
+# 0.105 (target 0.10: missed by 0.005) and TV 2.32 x the optimal (target 3: met).
+# What motivates them (seeds 0-4 only):
+#   n3: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams n_steps:3
+#   n5: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams n_steps:5
+#     n-step targets have not been screened on any pendulum preset (OPTIONS.md). On the target problem they moved the
+#     seeds-0-4 IQM of the preset from -1.166 to -0.547 (n 3) and then -0.109 (n 5; target_n_steps.yml,
+#     target_round17.yml). The pendulum's kept copies improve late (seed 0 at episode 820, seed 1 at 920,
+#     pendulum_round17.yml), and its seed 2 is stuck at -1.16 from episode 120: a target that carries the reward of
+#     n steps per update propagates V faster, and with the behaviour policy's noisy actions inside it the target is
+#     lower, against the critics' measured over-optimism (TUNING.md section 2). The HJB residual uses only the
+#     observations, so it is the same term under an n-step buffer.
+#   twin: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams \
+#       policy_kwargs:"dict(net_arch=[256, 128], keep_best_greedy=True, create_graph=True, activation_fn=nn.Tanh, n_value_networks=2)"
+#     clipped double V (the target takes the smaller of two target V's), against the same over-optimism; screened
+#     only on the authors' settings so far (screening.yml). Run only if a core is free after n3 and n5.
+# Screen: seeds 0 and 1, 1000 episodes, one core and one CSV per seed (p18_<name>_seed<N>.csv; p18_<name>.csv is
+# their concatenation), e.g.
+#   python -m sb3_bnaf.benchmark --workers 1 --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds 0 \
+#       --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams n_steps:3 \
+#       --csv benchmarks/results/improved/p18_n3_seed0.csv --runs-dir benchmarks/runs/improved/p18_n3_seed0
+# Machine: the 2-core AMD EPYC VM of family 26 model 2 (Zen 5, AVX-512), which gives the Zen 3 runs' evaluations
+# exactly (pendulum_round17.yml, repro_p16_seed0.csv), so the preset's rows are comparable.
+# The rule, written and committed before any of the runs started (the same as round 17's). The sixth preset
+# (p16_hjb0.3_cp1e-4_start0.5.csv) on seeds 0-1: -0.1244, -0.1237 (mean -0.1240), TV 17.2, 45.4; on seeds 0-4 IQM
+# -0.1390, median TV 27.2. The chattering target is TV <= 35.8 (3 x the optimal 11.92).
+# * Screen: a candidate passes if its mean final greedy return (episode 1000, the deployed copy) over seeds 0-1 is
+#   above -0.1240. If more than one passes, only the one with the highest mean goes on to seeds 2-4.
+# * Choice (seeds 0-4): it becomes the pendulum's preset if its IQM over seeds 0-4 is above -0.1390 with a median TV
+#   <= 35.8. Then seeds 5-9, once (heldout_pendulum_p18_seed<N>.csv). If seeds 0-3 already decide the choice whatever
+#   seed 4 gives, seeds 5-9 may be queued while seed 4 runs (a keep_best_greedy run's evaluated return never falls,
+#   target_round17.yml has the check, so a partial run bounds its final return from below).
+preset:
+  csv: p16_hjb0.3_cp1e-4_start0.5.csv
+  settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
+n3:
+  csv: p18_n3.csv
+  settings: "the preset with n_steps: 3"
+n5:
+  csv: p18_n5.csv
+  settings: "the preset with n_steps: 5"
