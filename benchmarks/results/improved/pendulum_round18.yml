@@ -32,6 +32,17 @@
 #   <= 35.8. Then seeds 5-9, once (heldout_pendulum_p18_seed<N>.csv). If seeds 0-3 already decide the choice whatever
 #   seed 4 gives, seeds 5-9 may be queued while seed 4 runs (a keep_best_greedy run's evaluated return never falls,
 #   target_round17.yml has the check, so a partial run bounds its final return from below).
+# Amended while n3's and n5's seed-0 runs were at episode 100 (no result of round 18 seen), before any run of these:
+#   ma1: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams model_actions:1
+#     Bellman targets of one unplayed action per replayed state, stepped by the problem's model. GB-BNAF's advantage
+#     is -(u - mu~)^T P (u - mu~) + ... with mu~ = 1/2 r^-1 g^T dV/dx, so a target at another action of the same
+#     state fits dV/dx itself, the quantity the greedy action is made of. On the pendulum's first preset it passed
+#     its screen (-0.206 against -0.224, pendulum_control_cost.yml) and lost the choice to hjb_weight 0.1 by
+#     the screen's mean only; it has not been run beside the HJB residual and the centre penalty.
+#   twin (above) is a candidate under the same rule.
+# Order, for the session's compute: seed 0 of every candidate first; a candidate's seed 1 runs only if the mean can
+# still pass, i.e. its seed 0 is above -0.1480 (then seed 1 needs more than -0.1000, better than any pendulum run of
+# the project, the best -0.1043).
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
@@ -41,3 +52,9 @@ n3:
 n5:
   csv: p18_n5.csv
   settings: "the preset with n_steps: 5"
+ma1:
+  csv: p18_ma1.csv
+  settings: "the preset with model_actions: 1"
+twin:
+  csv: p18_twin.csv
+  settings: "the preset with n_value_networks=2 (clipped double V)"
