@@ -43,6 +43,9 @@
 # Order, for the session's compute: seed 0 of every candidate first; a candidate's seed 1 runs only if the mean can
 # still pass, i.e. its seed 0 is above -0.1480 (then seed 1 needs more than -0.1000, better than any pendulum run of
 # the project, the best -0.1043).
+# Seed 0 (2026-12-25, the Zen 5 VM, one core per run, about 10 minutes a run; episode 1000, the deployed copy):
+# n3 -0.1475 (TV 21.4; the preset's -0.1244), above -0.1480 by 0.0005, so its seed 1 runs (it passes only if seed 1
+# gives more than -0.1005); n5 -0.3915 (TV 23.3): it fails (seed 1 would need more than -0.0565), seed 1 not run.
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
