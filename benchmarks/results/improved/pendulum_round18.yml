@@ -46,6 +46,9 @@
 # Seed 0 (2026-12-25, the Zen 5 VM, one core per run, about 10 minutes a run; episode 1000, the deployed copy):
 # n3 -0.1475 (TV 21.4; the preset's -0.1244), above -0.1480 by 0.0005, so its seed 1 runs (it passes only if seed 1
 # gives more than -0.1005); n5 -0.3915 (TV 23.3): it fails (seed 1 would need more than -0.0565), seed 1 not run.
+# ma1 seed 0 -0.1379 (TV 47.4; its kept copy from episode 700; about 14 minutes a run): its seed 1 runs
+# (it passes if seed 1 gives more than -0.1101); twin seed 0 -0.1597 (TV 35.4): it fails (seed 1 would need more
+# than -0.0883), seed 1 not run.
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
