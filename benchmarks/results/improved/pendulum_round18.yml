@@ -49,6 +49,15 @@
 # ma1 seed 0 -0.1379 (TV 47.4; its kept copy from episode 700; about 14 minutes a run): its seed 1 runs
 # (it passes if seed 1 gives more than -0.1101); twin seed 0 -0.1597 (TV 35.4): it fails (seed 1 would need more
 # than -0.0883), seed 1 not run.
+# n3 seed 1 -0.1784 (TV 25.4): mean -0.1629, it fails.
+# Amended while ma1's seed 1 ran (seeds 0-1 informed it), before any run of these, under the same screen, choice and
+# order rules (p18_<name>_seed<N>.csv):
+#   hjb0.5: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams hjb_weight:0.5
+#   hjb1.0: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams hjb_weight:1.0
+#     under the penalty from the middle the HJB weight moved seeds 0-1 from -0.1561/-0.1464 (0.1, round 17) to
+#     -0.1244/-0.1237 (0.3, the preset); no larger weight has run beside the penalty and Tanh (1.0 failed on the
+#     authors' ReLU settings, 0.3 on the first preset, both before the smooth activation). The greedy action is
+#     clip(150 dV/dx2) and the residual is the term that fits dV/dx itself.
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
@@ -64,3 +73,9 @@ ma1:
 twin:
   csv: p18_twin.csv
   settings: "the preset with n_value_networks=2 (clipped double V)"
+hjb0.5:
+  csv: p18_hjb0.5.csv
+  settings: "the preset with hjb_weight: 0.5"
+hjb1.0:
+  csv: p18_hjb1.0.csv
+  settings: "the preset with hjb_weight: 1.0"
