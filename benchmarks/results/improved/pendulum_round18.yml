@@ -58,6 +58,15 @@
 #     -0.1244/-0.1237 (0.3, the preset); no larger weight has run beside the penalty and Tanh (1.0 failed on the
 #     authors' ReLU settings, 0.3 on the first preset, both before the smooth activation). The greedy action is
 #     clip(150 dV/dx2) and the residual is the term that fits dV/dx itself.
+# Amended while hjb0.5's seed-0 run was at episode 80 and hjb1.0's queued (no result of theirs seen), before any run of
+# this one, under the same rules (p18_avg_seed<N>.csv):
+#   avg: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams \
+#       policy_kwargs:"dict(net_arch=[256, 128], keep_best_greedy=True, create_graph=True, activation_fn=nn.Tanh, average_tau=0.001)"
+#     the policy acts with a Polyak average of the online network (time constant 1000 steps, 20 episodes), and the
+#     quiet episodes' candidates are copies of the average. The deployed copies pay 3-4 times the optimal control
+#     cost; the greedy action is clip(150 dV/dx2), so SGD noise in dV/dx2 of a few thousandths is a noise of a
+#     sizable part of U in u, and a quadratic cost pays for that noise's variance. An average of the weights
+#     smooths it. Screened only alone on the authors' settings (with ReLU and no selection: -4.094, -0.820).
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
@@ -79,3 +88,6 @@ hjb0.5:
 hjb1.0:
   csv: p18_hjb1.0.csv
   settings: "the preset with hjb_weight: 1.0"
+avg:
+  csv: p18_avg.csv
+  settings: "the preset with average_tau=0.001 (the policy acts with a Polyak average)"
