@@ -67,6 +67,9 @@
 #     cost; the greedy action is clip(150 dV/dx2), so SGD noise in dV/dx2 of a few thousandths is a noise of a
 #     sizable part of U in u, and a quadratic cost pays for that noise's variance. An average of the weights
 #     smooths it. Screened only alone on the authors' settings (with ReLU and no selection: -4.094, -0.820).
+# ma1 seed 1 -0.1300 (TV 39.6): mean -0.1340, it fails (the closest of round 18 so far).
+# hjb0.5 seed 0 -0.1894 (TV 49.5): it fails (seed 1 would need more than -0.0586), seed 1 not run. hjb1.0 seed 0
+# -0.1447 (TV 47.2): its seed 1 runs (it passes if seed 1 gives more than -0.1033).
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
