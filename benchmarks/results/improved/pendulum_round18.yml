@@ -70,6 +70,16 @@
 # ma1 seed 1 -0.1300 (TV 39.6): mean -0.1340, it fails (the closest of round 18 so far).
 # hjb0.5 seed 0 -0.1894 (TV 49.5): it fails (seed 1 would need more than -0.0586), seed 1 not run. hjb1.0 seed 0
 # -0.1447 (TV 47.2): its seed 1 runs (it passes if seed 1 gives more than -0.1033).
+# Amended while hjb1.0's seed 1 and avg's seed 0 ran (no result of theirs at episode 1000 seen), before any run of
+# these two, under the same rules (p18_<name>_seed<N>.csv):
+#   gs2: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams gradient_steps:2
+#     the replay ratio (the issue's list): two updates per environment step. The preset's kept copies improve late
+#     (seed 0 at episode 820, seed 1 at 920; round 18's ma1 seed 0 at 700) and the budget is fixed at 1000 episodes,
+#     so more updates per episode may reach the later copies sooner. About twice a run's time.
+#   ge2: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams noise_greedy_every:2
+#     500 quiet episodes for the selection instead of 200; it failed on the fourth preset by 0.0025 of the screen's
+#     mean (greedy_every.yml, before the HJB residual at 0.3 and the centre penalty, under which the kept copies
+#     improve late, where the noise is small and a quiet episode every second one loses little exploration).
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
@@ -94,3 +104,9 @@ hjb1.0:
 avg:
   csv: p18_avg.csv
   settings: "the preset with average_tau=0.001 (the policy acts with a Polyak average)"
+gs2:
+  csv: p18_gs2.csv
+  settings: "the preset with gradient_steps: 2"
+ge2:
+  csv: p18_ge2.csv
+  settings: "the preset with noise_greedy_every: 2"
