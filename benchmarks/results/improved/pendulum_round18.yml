@@ -80,6 +80,8 @@
 #     500 quiet episodes for the selection instead of 200; it failed on the fourth preset by 0.0025 of the screen's
 #     mean (greedy_every.yml, before the HJB residual at 0.3 and the centre penalty, under which the kept copies
 #     improve late, where the noise is small and a quiet episode every second one loses little exploration).
+# avg seed 0 -0.1913 (TV 47.0): it fails (seed 1 would need more than -0.0567), seed 1 not run. hjb1.0 seed 1
+# -0.1491 (TV 24.0): mean -0.1469, it fails.
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
