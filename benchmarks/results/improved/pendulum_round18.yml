@@ -82,6 +82,9 @@
 #     improve late, where the noise is small and a quiet episode every second one loses little exploration).
 # avg seed 0 -0.1913 (TV 47.0): it fails (seed 1 would need more than -0.0567), seed 1 not run. hjb1.0 seed 1
 # -0.1491 (TV 24.0): mean -0.1469, it fails.
+# gs2 seed 0 -0.1254 (TV 29.4; 16 minutes, the preset 8-9 here): its seed 1 runs (it passes if
+# seed 1 gives more than -0.1226); ge2 seed 0 -0.1322 (TV 25.0): its seed 1 runs (it passes if seed 1 gives more
+# than -0.1158).
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
