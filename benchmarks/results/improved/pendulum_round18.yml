@@ -85,6 +85,8 @@
 # gs2 seed 0 -0.1254 (TV 29.4; 16 minutes, the preset 8-9 here): its seed 1 runs (it passes if
 # seed 1 gives more than -0.1226); ge2 seed 0 -0.1322 (TV 25.0): its seed 1 runs (it passes if seed 1 gives more
 # than -0.1158).
+# For the session's compute, gs2's seed 2 is queued behind these two seed-1 runs, before either result (as round 17
+# did for batch256): its rows count only if gs2 passes the screen, and are deleted otherwise.
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
