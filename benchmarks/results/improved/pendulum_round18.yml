@@ -87,6 +87,7 @@
 # than -0.1158).
 # For the session's compute, gs2's seed 2 is queued behind these two seed-1 runs, before either result (as round 17
 # did for batch256): its rows count only if gs2 passes the screen, and are deleted otherwise.
+# ge2 seed 1 -0.1651 (TV 41.2): mean -0.1487, it fails.
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
