@@ -88,6 +88,19 @@
 # For the session's compute, gs2's seed 2 is queued behind these two seed-1 runs, before either result (as round 17
 # did for batch256): its rows count only if gs2 passes the screen, and are deleted otherwise.
 # ge2 seed 1 -0.1651 (TV 41.2): mean -0.1487, it fails.
+# gs2 seed 1 -0.1240 (TV 19.8): mean -0.124701 against the preset's -0.1240105 (-0.124357, -0.123664): it fails,
+# by 0.0007. Its seed-2 run (queued before the result) was stopped at episode 500 and its rows deleted.
+# Amended after gs2's screen (seeds 0-1 informed it), before any run of these two, under the same rules
+# (p18_<name>_seed<N>.csv):
+#   nd750: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams noise_decay_episodes:750
+#   ns0.2: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams noise_std:0.2
+#     the deployed copy of the preset's seed 0 (inspect_run.py --trajectory 1 on repro_p16_seed0) plays u within
+#     0.3 of 0 for the first second at the hanging state, where the optimal control pumps at once (-0.90, -1.11,
+#     ...), and then needs 2.0 for 20 of its 50 steps: V's slope in x2 near the start (the optimal one is about
+#     -0.006) is flat in the learned V. The kept copies improve late, when the noise factor is small (it falls
+#     linearly from 1 to 0.01 over the 1000 episodes; the OU noise's stationary std at factor 1 is 0.55 of U's
+#     half-range). Both give more transitions near the greedy policy's own states: nd750 by ending the decay at
+#     episode 750 (250 episodes at factor 0.01), ns0.2 with two thirds of the noise throughout.
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
@@ -118,3 +131,9 @@ gs2:
 ge2:
   csv: p18_ge2.csv
   settings: "the preset with noise_greedy_every: 2"
+nd750:
+  csv: p18_nd750.csv
+  settings: "the preset with noise_decay_episodes: 750"
+ns0.2:
+  csv: p18_ns0.2.csv
+  settings: "the preset with noise_std: 0.2"
