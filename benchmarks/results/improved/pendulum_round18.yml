@@ -101,6 +101,9 @@
 #     linearly from 1 to 0.01 over the 1000 episodes; the OU noise's stationary std at factor 1 is 0.55 of U's
 #     half-range). Both give more transitions near the greedy policy's own states: nd750 by ending the decay at
 #     episode 750 (250 episodes at factor 0.01), ns0.2 with two thirds of the noise throughout.
+# nd750 seed 0 -0.1546 (TV 48.7): it fails (seed 1 would need more than -0.0934), seed 1 not run. ns0.2 seed 0
+# -0.1267 (TV 43.0): its seed 1 runs (it passes if seed 1 gives more than -0.1213); its seed 2 runs beside it, before
+# the result, and counts only if ns0.2 passes (rows deleted otherwise).
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
