@@ -104,6 +104,15 @@
 # nd750 seed 0 -0.1546 (TV 48.7): it fails (seed 1 would need more than -0.0934), seed 1 not run. ns0.2 seed 0
 # -0.1267 (TV 43.0): its seed 1 runs (it passes if seed 1 gives more than -0.1213); its seed 2 runs beside it, before
 # the result, and counts only if ns0.2 passes (rows deleted otherwise).
+# ns0.2 seed 1 -0.1711 (TV 22.1): mean -0.1489, it fails. Its seed-2 run had ended (-0.2193, TV 30.2); its rows
+# were deleted as said above, and it informs nothing.
+# Amended after ns0.2's screen (seeds 0-1 informed it), before any run of it, under the same screen and choice rules
+# (p18_gs2ma1_seed<N>.csv); seeds 0 and 1 run at once (two cores free, nothing else queued):
+#   gs2ma1: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams gradient_steps:2 model_actions:1
+#     the two nearest misses of the round, each on a different part of the return (inspect_run.py on seeds 0-1,
+#     return_parts_round18.md): gs2's deployed copies pay the round's lowest control costs (0.092, 0.085; at a bound
+#     on 20 % and 14 % of the steps) with terminal rewards -0.033, -0.040; ma1's seed 1 ends at -0.0026 from the top.
+#     About 25 minutes a run: if it passes, seeds 2-4 and the held-out seeds run in a later session.
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
@@ -140,3 +149,6 @@ nd750:
 ns0.2:
   csv: p18_ns0.2.csv
   settings: "the preset with noise_std: 0.2"
+gs2ma1:
+  csv: p18_gs2ma1.csv
+  settings: "the preset with gradient_steps: 2 and model_actions: 1"
