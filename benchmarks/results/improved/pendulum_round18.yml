@@ -94,10 +94,12 @@
 # (p18_<name>_seed<N>.csv):
 #   nd750: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams noise_decay_episodes:750
 #   ns0.2: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams noise_std:0.2
-#     the deployed copy of the preset's seed 0 (inspect_run.py --trajectory 1 on repro_p16_seed0) plays u within
-#     0.3 of 0 for the first second at the hanging state, where the optimal control pumps at once (-0.90, -1.11,
-#     ...), and then needs 2.0 for 20 of its 50 steps: V's slope in x2 near the start (the optimal one is about
-#     -0.006) is flat in the learned V. The kept copies improve late, when the noise factor is small (it falls
+#     the deployed copy of the preset's seed 0 (inspect_run.py --trajectory 1 on repro_p16_seed0), after a first
+#     push of -0.67, plays |u| < 0.3 for a second (steps 1-10) near the hanging state, where the optimal control
+#     pumps at once (-0.90, -1.11, ...), and it is at a bound on 21 of its 50 steps (42 %): V's slope in x2 near
+#     the start (the optimal one about -0.006, since u = 150 dV/dx2) is flat in the learned V. [The description of
+#     the trajectory corrected after the runs: it first said "within 0.3 of 0 for the first second", missing the
+#     first step's -0.67.] The kept copies improve late, when the noise factor is small (it falls
 #     linearly from 1 to 0.01 over the 1000 episodes; the OU noise's stationary std at factor 1 is 0.55 of U's
 #     half-range). Both give more transitions near the greedy policy's own states: nd750 by ending the decay at
 #     episode 750 (250 episodes at factor 0.01), ns0.2 with two thirds of the noise throughout.
