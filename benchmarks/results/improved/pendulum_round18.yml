@@ -45,9 +45,9 @@
 # the project, the best -0.1043).
 # Seed 0 (2026-12-25, the Zen 5 VM, one core per run, about 10 minutes a run; episode 1000, the deployed copy):
 # n3 -0.1475 (TV 21.4; the preset's -0.1244), above -0.1480 by 0.0005, so its seed 1 runs (it passes only if seed 1
-# gives more than -0.1005); n5 -0.3915 (TV 23.3): it fails (seed 1 would need more than -0.0565), seed 1 not run.
+# gives more than -0.1005); n5 -0.3915 (TV 23.3): it fails (seed 1 would need more than +0.1434 [a]), seed 1 not run.
 # ma1 seed 0 -0.1379 (TV 47.4; its kept copy from episode 700; about 14 minutes a run): its seed 1 runs
-# (it passes if seed 1 gives more than -0.1101); twin seed 0 -0.1597 (TV 35.4): it fails (seed 1 would need more
+# (it passes if seed 1 gives more than -0.1102 [a]); twin seed 0 -0.1597 (TV 35.4): it fails (seed 1 would need more
 # than -0.0883), seed 1 not run.
 # n3 seed 1 -0.1784 (TV 25.4): mean -0.1629, it fails.
 # Amended while ma1's seed 1 ran (seeds 0-1 informed it), before any run of these, under the same screen, choice and
@@ -67,7 +67,7 @@
 #     cost; the greedy action is clip(150 dV/dx2), so SGD noise in dV/dx2 of a few thousandths is a noise of a
 #     sizable part of U in u, and a quadratic cost pays for that noise's variance. An average of the weights
 #     smooths it. Screened only alone on the authors' settings (with ReLU and no selection: -4.094, -0.820).
-# ma1 seed 1 -0.1300 (TV 39.6): mean -0.1340, it fails (the closest of round 18 so far).
+# ma1 seed 1 -0.1300 (TV 39.6): mean -0.1339 [a], it fails (the closest of round 18 so far).
 # hjb0.5 seed 0 -0.1894 (TV 49.5): it fails (seed 1 would need more than -0.0586), seed 1 not run. hjb1.0 seed 0
 # -0.1447 (TV 47.2): its seed 1 runs (it passes if seed 1 gives more than -0.1033).
 # Amended while hjb1.0's seed 1 and avg's seed 0 ran (no result of theirs at episode 1000 seen), before any run of
@@ -87,7 +87,7 @@
 # than -0.1158).
 # For the session's compute, gs2's seed 2 is queued behind these two seed-1 runs, before either result (as round 17
 # did for batch256): its rows count only if gs2 passes the screen, and are deleted otherwise.
-# ge2 seed 1 -0.1651 (TV 41.2): mean -0.1487, it fails.
+# ge2 seed 1 -0.1651 (TV 41.2): mean -0.1486 [a], it fails.
 # gs2 seed 1 -0.1240 (TV 19.8): mean -0.124701 against the preset's -0.1240105 (-0.124357, -0.123664): it fails,
 # by 0.0007. Its seed-2 run (queued before the result) was stopped at episode 500 and its rows deleted.
 # Amended after gs2's screen (seeds 0-1 informed it), before any run of these two, under the same rules
@@ -115,6 +115,14 @@
 #     return_parts_round18.md): gs2's deployed copies pay the round's lowest control costs (0.092, 0.085; at a bound
 #     on 20 % and 14 % of the steps) with terminal rewards -0.033, -0.040; ma1's seed 1 ends at -0.0026 from the top.
 #     About 25 minutes a run: if it passes, seeds 2-4 and the held-out seeds run in a later session.
+# [a] Corrected after a recomputation from the CSVs (2026-12-25, before any choice): the four figures marked [a] were
+# first written -0.0565 (n5's seed 1 needed more than +0.1434, which no return reaches: every return is <= 0),
+# -0.1101, -0.1340 and -0.1487 (commit messages 0558b30 and 9d60565 carry the last two). None changes a verdict. The figures, from the repository root:
+#   python -c "import csv; f='benchmarks/results/improved/p18_{}_seed{}.csv'; last=lambda n,s: float([r for r in
+#     csv.DictReader(open(f.format(n,s)))][-1]['greedy_return']); p=-0.1240105; [print(n, round(2*p-last(n,0),4),
+#     round((last(n,0)+last(n,1))/2,4) if n not in ('n5','twin','hjb0.5','avg','nd750') else '-') for n in
+#     ('n3','n5','ma1','twin','hjb0.5','hjb1.0','avg','gs2','ge2','nd750','ns0.2')]"
+#   (each candidate: what its seed 1 needed, and its mean over seeds 0-1)
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
