@@ -123,6 +123,12 @@
 #     round((last(n,0)+last(n,1))/2,4) if n not in ('n5','twin','hjb0.5','avg','nd750') else '-') for n in
 #     ('n3','n5','ma1','twin','hjb0.5','hjb1.0','avg','gs2','ge2','nd750','ns0.2')]"
 #   (each candidate: what its seed 1 needed, and its mean over seeds 0-1)
+# gs2ma1 (both seeds at once, the same machine and form; about 27 minutes a run): seed 0 -0.1391 (TV 30.4), seed 1
+# -0.1120 (TV 39.2; the best seed-1 pendulum run of the project, the preset's -0.1237): mean -0.1255 against
+# -0.1240, it fails by 0.0015. **No candidate of round 18 passes the screen; the sixth preset stays.**
+# Report over seeds 0-1:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round18.yml \
+#       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round18/PENDULUM_ROUND18.md
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
