@@ -99,8 +99,9 @@
 #     push of -0.67, plays |u| < 0.3 for a second (steps 1-10) near the hanging state, where the optimal control
 #     pumps at once (-0.90, -1.11, ...), and then pushes at a bound for long stretches: V's slope in x2 near the
 #     start (the optimal one about -0.006, since u = 150 dV/dx2) is flat in that V. [b] The kept copies improve late, when the noise factor is small (it falls
-#     linearly from 1 to 0.01 over the 1000 episodes; the OU noise's stationary std at factor 1 is 0.55 of U's
-#     half-range). Both give more transitions near the greedy policy's own states: nd750 by ending the decay at
+#     linearly from 1 to 0.01 over the 1000 episodes; the OU noise's std at factor 1 is 0.57 of U's half-range
+#     from the 20th step of an episode on: sigma / sqrt(1 - (1 - theta)^2) with theta 0.15, sigma 0.3, Delta 1; first
+#     written 0.55, the continuous-time sigma / sqrt(2 theta)). Both give more transitions near the greedy policy's own states: nd750 by ending the decay at
 #     episode 750 (250 episodes at factor 0.01), ns0.2 with two thirds of the noise throughout.
 # nd750 seed 0 -0.1546 (TV 48.7): it fails (seed 1 would need more than -0.0934), seed 1 not run. ns0.2 seed 0
 # -0.1267 (TV 43.0): its seed 1 runs (it passes if seed 1 gives more than -0.1213); its seed 2 runs beside it, before
@@ -133,6 +134,18 @@
 # Report over seeds 0-1:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round18.yml \
 #       --seeds 0,1 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round18/PENDULUM_ROUND18.md
+# Records behind the docs' figures (added in the session's review):
+# * Run times, from the workers' log (one core per run, seconds; gs2ma1's two seeds ran side by side): n3 590, 487;
+#   n5 582; ma1 836, 716; twin 800; hjb0.5 438; hjb1.0 445, 510; avg 513; gs2 943, 879; ge2 542, 466; nd750 551;
+#   ns0.2 559, 408; gs2ma1 1605, 1602. Descriptive only (the machine is shared; no claim rests on them).
+# * "The best pendulum run of the project is -0.1043" (pact_tanh_seed1.csv) and gs2ma1's seed 1 the second best, from
+#   the repository root:
+#     python -c "import csv,glob; r=sorted((float(x['greedy_return']),f) for f in glob.glob('benchmarks/results/improved/*.csv')
+#       for x in csv.DictReader(open(f)) if x.get('env')=='sb3_bnaf/Pendulum-v0' and x.get('episode')=='1000'); print(r[-3:])"
+# * A keep_best_greedy run's evaluations never fall from episode 20 on, on this round's 19 per-seed CSVs (prints 19 []):
+#     python -c "import csv,glob; fs=glob.glob('benchmarks/results/improved/p18_*_seed[0-9].csv'); print(len(fs), [f for f
+#       in fs if (lambda r: any(b < a for a, b in zip(r, r[1:])))([float(x['greedy_return']) for x in csv.DictReader(open(f))
+#       if x['episode'] != '0'])])"
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
