@@ -18,13 +18,7 @@
 #   optimal 11.92). Seeds 0-1 are round 18's rows (p18_<name>_seed0/1.csv, unchanged); seeds 2-4 run here, one core
 #   and one CSV per seed (p19_<name>_seed<N>.csv); p19_<name>.csv is the concatenation of the five.
 # * If it is chosen: seeds 5-9 once (heldout_pendulum_p19_<name>_seed<N>.csv), and they are the reported numbers
-#   whatever they give; heldout.yml gets the row with `# gs2 seeds 2 and 3 (side by side, one core each; 827 s and 808 s): -0.1469 (TV 32.5; the preset's -1.1575) and
-# -0.1501 (TV 44.5; the preset's -0.1604). With seeds 0-1 (-0.1254, -0.1240), gs2's IQM over seeds 0-4 is above the
-# preset's (exactly -0.1389997, from p16_hjb0.3_cp1e-4_start0.5.csv) if and only if seed 4 gives more than -0.14468
-# (the preset's seed 4: -0.1323); its median TV is at most 32.5 whatever seed 4 gives. Seed 4 runs.
-# Amended at 06:03, while gs2's seed 4 was at episode 200 (-0.2232 there): gs2ma1's seed 2 starts on the free core,
-# before gs2's result; its rows count only if gs2 fails the choice, and are deleted unread otherwise.
-preset: true` and HELDOUT.md is regenerated. If seeds 0-3 and a
+#   whatever they give; heldout.yml gets the row with `preset: true` and HELDOUT.md is regenerated. If seeds 0-3 and a
 #   partial seed-4 run already decide the choice (a keep_best_greedy run's evaluations never fall from episode 20 on,
 #   pendulum_round18.yml has the check, so a partial run bounds its final return from below), seeds 5-9 may be
 #   queued while seed 4 runs.
@@ -32,6 +26,12 @@ preset: true` and HELDOUT.md is regenerated. If seeds 0-3 and a
 #   session did not read that run's log. Runs are deterministic on this machine, so the rerun repeats it.
 # Machine: the 2-core AMD EPYC VM of family 26 model 2 (Zen 5, AVX-512), one core per run, the same form as round 18
 # (it gives the Zen 3 runs' evaluations exactly, pendulum_round17.yml).
+# gs2 seeds 2 and 3 (side by side, one core each; 827 s and 808 s): -0.1469 (TV 32.5; the preset's -1.1575) and
+# -0.1501 (TV 44.5; the preset's -0.1604). With seeds 0-1 (-0.1254, -0.1240), gs2's IQM over seeds 0-4 is above the
+# preset's (exactly -0.1389997, from p16_hjb0.3_cp1e-4_start0.5.csv) if and only if seed 4 gives more than -0.14468
+# (the preset's seed 4: -0.1323); its median TV is at most 32.5 whatever seed 4 gives. Seed 4 runs.
+# Amended at 06:03, while gs2's seed 4 was at episode 200 (-0.2232 there): gs2ma1's seed 2 starts on the free core,
+# before gs2's result; its rows count only if gs2 fails the choice, and are deleted unread otherwise.
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
