@@ -32,6 +32,14 @@
 # (the preset's seed 4: -0.1323); its median TV is at most 32.5 whatever seed 4 gives. Seed 4 runs.
 # Amended at 06:03, while gs2's seed 4 was at episode 200 (-0.2232 there): gs2ma1's seed 2 starts on the free core,
 # before gs2's result; its rows count only if gs2 fails the choice, and are deleted unread otherwise.
+# gs2 seed 4 (684 s): -0.1162 (TV 15.6; the preset's -0.1323). gs2 over seeds 0-4 (p19_gs2.csv): -0.1254, -0.1240,
+# -0.1469, -0.1501, -0.1162: IQM -0.132101 (the preset's -0.1389997), median -0.1254 (the preset's -0.1323), median
+# TV 29.4 (<= 35.8). **gs2 is chosen: the pendulum's seventh preset is the sixth with gradient_steps 2.** gs2ma1's
+# seed-2 run was stopped at once (06:11) and its rows and log deleted unread; gs2ma1 informs nothing further.
+# Seeds 5-9 start at 06:11, one core per run (heldout_pendulum_p19_gs2_seed<N>.csv). From the repository root:
+#   python -c "import csv, numpy as np; from scipy.stats import trim_mean; r=[x for x in csv.DictReader(open(
+#     'benchmarks/results/improved/p19_gs2.csv')) if x['episode']=='1000']; g=[float(x['greedy_return']) for x in r];
+#     print(trim_mean(g, 0.25), np.median(g), np.median([float(x['total_variation']) for x in r]))"
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
