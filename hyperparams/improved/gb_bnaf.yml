@@ -4,11 +4,12 @@
 # Each choice, its rule, its seeds 0-4 and held-out numbers, and the --hyperparams that give it back from this file:
 # docs/benchmark/IMPROVED.md, "The presets, one choice at a time".
 
-# Pendulum, the sixth choice (benchmarks/results/improved/pendulum_round16.yml): the best quiet episode's network
+# Pendulum, the seventh choice (benchmarks/results/improved/pendulum_round19.yml): the sixth preset with two updates
+# per environment step (gradient_steps 2). The sixth (pendulum_round16.yml): the best quiet episode's network
 # deployed (keep_best_greedy with noise_greedy_every 5), the HJB residual at weight 0.3, the centre's smoothness at
 # 1e-3 (it reaches V through create_graph), Tanh layers, and the centre penalty 1e-4 from the run's middle
-# (centre_penalty_start 0.5). Seeds 0-4: IQM -0.1390, median TV 27.2 (2.28 x the optimal). Held out (seeds 5-9):
-# median -0.1375 (gap 0.105, target 0.10), IQM -0.151, TV 2.32 x the optimal (target 3).
+# (centre_penalty_start 0.5). Seeds 0-4: IQM -0.1321 (the sixth's -0.1390), median TV 29.4 (2.47 x the optimal).
+# Held out (seeds 5-9): see docs/benchmark/IMPROVED.md (the sixth's: median -0.1375, gap 0.105, target 0.10).
 sb3_bnaf/Pendulum-v0:
   n_timesteps: 50000
   policy: 'MlpPolicy'
@@ -18,7 +19,7 @@ sb3_bnaf/Pendulum-v0:
   gamma: 1.0
   learning_starts: 128
   train_freq: 1
-  gradient_steps: 1
+  gradient_steps: 2
   noise_type: 'decaying-ornstein-uhlenbeck'
   noise_std: 0.3
   noise_decay_episodes: 1000
