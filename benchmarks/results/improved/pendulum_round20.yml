@@ -1,0 +1,24 @@
+# The pendulum, nineteenth session (issue #17, 2026-12-25), round 20: more updates per environment step on the
+# seventh preset (the sixth with gradient_steps 2, chosen in round 19 on seeds 0-4: pendulum_round19.yml;
+# hyperparams/improved/gb_bnaf.yml). Written and committed while the seventh preset's held-out seeds 7-8 ran
+# (seeds 5-6 had ended; they inform nothing here: held-out seeds never inform a choice), before any run of these.
+# What motivates them (seeds 0-4 only): one update per step -> two moved the IQM over seeds 0-4 from -0.1390 to
+# -0.1321 and the median from -0.1323 to -0.1254 (round 19), mostly on the seeds where the sixth preset was worst
+# (seed 2 -1.1575 -> -0.1469, seed 3 -0.1604 -> -0.1501); its deployed copies pay the least for control of round 18
+# (0.092, 0.085 on seeds 0-1). The budget is fixed at 1000 episodes, and the kept copies improve late.
+#   gs3: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams gradient_steps:3
+#   gs4: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams gradient_steps:4
+#     (replay ratio 4 has run once, on the authors' BNAF on Van der Pol, seed 1 -0.473: OPTIONS.md; never on the
+#     pendulum.) About 1.5 and 2 times a gs2 run's time (gs2: 11-16 minutes a run here).
+# The rule (rounds 18-19's, on the seventh preset): p20_<name>_seed<N>.csv, one core and one CSV per seed.
+# * Screen: the mean final greedy return (episode 1000, the deployed copy) over seeds 0-1 above the seventh preset's
+#   -0.124701 (-0.125417, -0.123985; p18_gs2_seed0/1.csv), or within 0.002 of it (round 19's extension: such a
+#   candidate goes on to seeds 2-4 too). Seed 0 first; seed 1 only if seed 0 is above -0.149402 (else seed 1 would
+#   need more than -0.1000, better than any pendulum run of the project, the best -0.1043). If both pass, the one
+#   with the higher mean goes on first; the other only if the first fails the choice.
+# * Choice (seeds 0-4): IQM (scipy trim_mean 0.25) above the seventh preset's -0.132101 (p19_gs2.csv) with a median TV
+#   <= 35.8 (3 x the optimal 11.92). Then seeds 5-9 once (heldout_pendulum_p20_<name>_seed<N>.csv).
+# Machine: the 2-core AMD EPYC VM of family 26 model 2 (Zen 5, AVX-512), one core per run.
+preset:
+  csv: p19_gs2.csv
+  settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
