@@ -75,7 +75,7 @@
 #   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
 #                                                                                     (heldout_pendulum_p16)
 # Result: -0.1786, -0.8157, -0.1360, -0.1374, -0.1375 (median -0.1375, gap 0.105; IQM -0.1512; TV median 27.6, 2.32 x
-# the optimal). It is the pendulum's preset now (`preset: true`); pendulum_act stays as the record.
+# the optimal). It was the pendulum's preset then; pendulum_act stays as the record.
 # The target problem's third choice (target_n_steps.yml: n_steps 3 on its second preset), run once after the choice
 # (2026-12-23, the same Zen 3 VM), one seed per core and CSV (heldout_target_n3_seed<N>.csv, concatenated; the runs
 # ran as --hyperparams n_steps:3 on the second preset's file, the same entry):
@@ -89,6 +89,16 @@
 #   --algos naf --envs sb3_bnaf/TargetProblem-v0 --seeds N --torch-compile --conf-file hyperparams/improved/naf.yml
 #                                                                                     (heldout_target_t17)
 # Result: -2.0289, -0.2439, -0.0258, -0.4396, -0.2025 (median -0.2439; IQM -0.295; TV median 17.7, 3.76 x the optimal). It is the target problem's preset now (`preset: true`).
+# The pendulum's seventh choice (pendulum_round19.yml: gradient_steps 2 on the sixth preset), run once after the
+# choice (2026-12-25 nineteenth session, the 2-core AMD EPYC VM, family 26 model 2, Zen 5), one seed per core and CSV
+# (heldout_pendulum_p19_gs2_seed<N>.csv, concatenated; they ran as --hyperparams gradient_steps:2 on the sixth
+# preset's file, the same entry):
+#   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
+#                                                                                     (heldout_pendulum_p19)
+# Result: -0.1559, -0.1514, -0.1432, -0.1407, -0.1586 (median -0.1514, gap 0.119; IQM -0.1502; TV median 30.6, 2.57 x
+# the optimal). Its median is 0.014 below the sixth's (-0.1375), its IQM 0.001 above (-0.1512: no stuck seed, the
+# sixth's seed 6 -0.8157). It is the pendulum's preset now (`preset: true`), as its rule says; pendulum_p16 stays as
+# the record.
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
@@ -179,7 +189,10 @@ pendulum_act:
   settings: "the fifth pendulum preset (the fourth with activation_fn=nn.Tanh)"
 pendulum_p16:
   csv: heldout_pendulum_p16.csv
-  settings: "hyperparams/improved/gb_bnaf.yml (the fifth preset with hjb_weight: 0.3, centre_penalty: 1e-4 from the run's middle)"
+  settings: "the sixth pendulum preset (the fifth with hjb_weight: 0.3, centre_penalty: 1e-4 from the run's middle)"
+pendulum_p19:
+  csv: heldout_pendulum_p19_gs2.csv
+  settings: "hyperparams/improved/gb_bnaf.yml (the sixth preset with gradient_steps: 2)"
   preset: true
 target_n3:
   csv: heldout_target_n3.csv
