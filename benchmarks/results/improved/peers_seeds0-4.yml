@@ -23,7 +23,10 @@
 # pcs_csm1e-3.csv (seeds 0-4); the third preset's CSV stays as the record. Since the fifth (2026-12-22 thirteenth
 # session, pendulum_activation.yml) it is pact_tanh.csv; the fourth's stays as the record. Since the sixth (2026-12-23
 # sixteenth session, pendulum_round16.yml) it is p16_hjb0.3_cp1e-4_start0.5.csv, and the target problem's since its
-# third (target_n_steps.yml) tns_n3.csv; the fifth's and the second's stay as the record.
+# third (target_n_steps.yml) tns_n3.csv; the fifth's and the second's stay as the record. Since 2026-12-25 (nineteenth
+# session) the pendulum's is the seventh's, p19_gs2.csv (pendulum_round19.yml), and the target problem's the fourth's,
+# t17_n5.csv (target_round17.yml; chosen 2026-12-24, added here in the nineteenth session); the sixth's and the
+# third's stay as the record.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/peers_seeds0-4.yml --seeds 0,1,2,3,4 \
 #       --only gb_bnaf:sb3_bnaf/Pendulum-v0,ddpg:sb3_bnaf/Pendulum-v0,td3:sb3_bnaf/Pendulum-v0,sac:sb3_bnaf/Pendulum-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0,bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,td3:sb3_bnaf/VanDerPol-v0,sac:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/TargetProblem-v0,ddpg:sb3_bnaf/TargetProblem-v0,td3:sb3_bnaf/TargetProblem-v0,sac:sb3_bnaf/TargetProblem-v0 \
@@ -39,7 +42,10 @@ pendulum_act:
   settings: "the fifth pendulum preset, Tanh layers (its choice's seeds)"
 pendulum_p16:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
-  settings: "the pendulum preset, hyperparams/improved/gb_bnaf.yml (the sixth, the centre penalty from the run's middle; its choice's seeds)"
+  settings: "the sixth pendulum preset, the centre penalty from the run's middle (its choice's seeds)"
+pendulum_p19:
+  csv: p19_gs2.csv
+  settings: "the pendulum preset, hyperparams/improved/gb_bnaf.yml (the seventh, two updates per step; its choice's seeds)"
   preset: true
 paper:
   csv: ../paper.csv
@@ -66,7 +72,10 @@ target_preset:
   settings: "the target problem's second preset, model_actions 1 (its choice's seeds)"
 target_n3:
   csv: tns_n3.csv
-  settings: "the target problem's preset, hyperparams/improved/naf.yml (the third, n_steps 3; its choice's seeds)"
+  settings: "the target problem's third preset, n_steps 3 (its choice's seeds)"
+target_n5:
+  csv: t17_n5.csv
+  settings: "the target problem's preset, hyperparams/improved/naf.yml (the fourth, n_steps 5; its choice's seeds)"
   preset: true
 target_td3:
   csv: seeds04_target_td3.csv

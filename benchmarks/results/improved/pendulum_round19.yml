@@ -40,6 +40,16 @@
 #   python -c "import csv, numpy as np; from scipy.stats import trim_mean; r=[x for x in csv.DictReader(open(
 #     'benchmarks/results/improved/p19_gs2.csv')) if x['episode']=='1000']; g=[float(x['greedy_return']) for x in r];
 #     print(trim_mean(g, 0.25), np.median(g), np.median([float(x['total_variation']) for x in r]))"
+# Held out (seeds 5-9, run once after the choice, 06:11-06:46, one core per run; heldout_pendulum_p19_gs2_seed<N>.csv,
+# concatenated in heldout_pendulum_p19_gs2.csv): -0.1559, -0.1514, -0.1432, -0.1407, -0.1586: median -0.1514 (gap
+# 0.119 to J* -0.0322; the sixth preset's -0.1375, gap 0.105), IQM -0.1502 (the sixth's -0.1512), median TV 30.6
+# (2.57 x the optimal; the sixth's 27.6). The seventh preset did not hold up on the median: every held-out seed lies
+# in -0.141 to -0.159, while three of the sixth's lay in -0.1360 to -0.1375 and one was stuck (-0.8157). It is the
+# pendulum's preset now, as the rule says (heldout.yml: pendulum_p19, `preset: true`); the target stays missed, by
+# 0.019. Figures from the repository root:
+#   python -c "import csv, numpy as np; from scipy.stats import trim_mean; r=[float(x['greedy_return']) for x in
+#     csv.DictReader(open('benchmarks/results/improved/heldout_pendulum_p19_gs2.csv')) if x['episode']=='1000'];
+#     print(r, np.median(r), np.median(r) + 0.0322, trim_mean(r, 0.25))"
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
