@@ -19,6 +19,13 @@
 # * Choice (seeds 0-4): IQM (scipy trim_mean 0.25) above the seventh preset's -0.132101 (p19_gs2.csv) with a median TV
 #   <= 35.8 (3 x the optimal 11.92). Then seeds 5-9 once (heldout_pendulum_p20_<name>_seed<N>.csv).
 # Machine: the 2-core AMD EPYC VM of family 26 model 2 (Zen 5, AVX-512), one core per run.
+# gs4 seed 0 (1501 s): -0.2143 (TV 25.8; the preset's -0.1254): below -0.149402, it fails; seed 1 not run.
+# Amended at 07:02, while gs3's seed 0 was at episode 640 (no result of its at episode 1000 seen), before any run of
+# this one, under the same rules (p20_<name>_seed<N>.csv):
+#   tau0.005: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams tau:0.005
+#     the target network is updated after every gradient step (naf.py, _gradient_steps), so gradient_steps 2 also
+#     halved its time constant in environment steps (tau 0.01: 100 updates, 50 steps, one episode). tau 0.005 gives
+#     it back the sixth preset's 100 steps, with the two updates per step kept. Never screened on the pendulum.
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
