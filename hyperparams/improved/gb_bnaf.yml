@@ -5,11 +5,12 @@
 # docs/benchmark/IMPROVED.md, "The presets, one choice at a time".
 
 # Pendulum, the seventh choice (benchmarks/results/improved/pendulum_round19.yml): the sixth preset with two updates
-# per environment step (gradient_steps 2). The sixth (pendulum_round16.yml): the best quiet episode's network
-# deployed (keep_best_greedy with noise_greedy_every 5), the HJB residual at weight 0.3, the centre's smoothness at
-# 1e-3 (it reaches V through create_graph), Tanh layers, and the centre penalty 1e-4 from the run's middle
-# (centre_penalty_start 0.5). Seeds 0-4: IQM -0.1321 (the sixth's -0.1390), median TV 29.4 (2.47 x the optimal).
-# Held out (seeds 5-9): see docs/benchmark/IMPROVED.md (the sixth's: median -0.1375, gap 0.105, target 0.10).
+# per environment step (gradient_steps 2); seeds 0-4: IQM -0.1321 (the sixth's -0.1390), median TV 29.4 (2.47 x the
+# optimal); held out (seeds 5-9): median -0.1514 (gap 0.119, target 0.10; the sixth's -0.1375, gap 0.105), IQM
+# -0.1502, TV 2.57 x the optimal. The sixth (pendulum_round16.yml; this file with --hyperparams gradient_steps:1):
+# the best quiet episode's network deployed (keep_best_greedy with noise_greedy_every 5), the HJB residual at weight
+# 0.3, the centre's smoothness at 1e-3 (it reaches V through create_graph), Tanh layers, and the centre penalty 1e-4
+# from the run's middle (centre_penalty_start 0.5).
 sb3_bnaf/Pendulum-v0:
   n_timesteps: 50000
   policy: 'MlpPolicy'

@@ -73,7 +73,7 @@
 # concatenated; they ran as --hyperparams hjb_weight:0.3 centre_penalty:0.0001 centre_penalty_start:0.5 on the fifth
 # preset's file, the same entry):
 #   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
-#                                                                                     (heldout_pendulum_p16)
+#       (since the seventh choice the file needs --hyperparams gradient_steps:1 for it) (heldout_pendulum_p16)
 # Result: -0.1786, -0.8157, -0.1360, -0.1374, -0.1375 (median -0.1375, gap 0.105; IQM -0.1512; TV median 27.6, 2.32 x
 # the optimal). It was the pendulum's preset then; pendulum_act stays as the record.
 # The target problem's third choice (target_n_steps.yml: n_steps 3 on its second preset), run once after the choice
@@ -94,7 +94,7 @@
 # (heldout_pendulum_p19_gs2_seed<N>.csv, concatenated; they ran as --hyperparams gradient_steps:2 on the sixth
 # preset's file, the same entry):
 #   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
-#                                                                                     (heldout_pendulum_p19)
+#                                                                                     (heldout_pendulum_p19_gs2)
 # Result: -0.1559, -0.1514, -0.1432, -0.1407, -0.1586 (median -0.1514, gap 0.119; IQM -0.1502; TV median 30.6, 2.57 x
 # the optimal). Its median is 0.014 below the sixth's (-0.1375), its IQM 0.001 above (-0.1512: no stuck seed, the
 # sixth's seed 6 -0.8157). It is the pendulum's preset now (`preset: true`), as its rule says; pendulum_p16 stays as

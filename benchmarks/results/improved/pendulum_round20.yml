@@ -26,6 +26,11 @@
 #     the target network is updated after every gradient step (naf.py, _gradient_steps), so gradient_steps 2 also
 #     halved its time constant in environment steps (tau 0.01: 100 updates, 50 steps, one episode). tau 0.005 gives
 #     it back the sixth preset's 100 steps, with the two updates per step kept. Never screened on the pendulum.
+# [a] Corrected at 07:08 (the session's review), before any seed-1 decision: the rule's "else seed 1 would need more
+# than -0.1000" ignores its own 0.002 extension: with seed 0 at -0.149402 a pass needs a mean above -0.126701, so
+# seed 1 would need more than -0.1040 (the best pendulum run of the project -0.1043). The seed-0 gate -0.149402 stays.
+# Note: tau0.005's seed 0 was first started at 07:01 from a worktree whose gb_bnaf.yml still had gradient_steps 1 (the
+# sixth preset, not the seventh); it was stopped within seconds, its files deleted, and restarted at 07:01 from main.
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
