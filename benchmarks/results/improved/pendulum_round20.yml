@@ -31,6 +31,16 @@
 # seed 1 would need more than -0.1040 (the best pendulum run of the project -0.1043). The seed-0 gate -0.149402 stays.
 # Note: tau0.005's seed 0 was first started at 07:01 from a worktree whose gb_bnaf.yml still had gradient_steps 1 (the
 # sixth preset, not the seventh); it was stopped within seconds, its files deleted, and restarted at 07:01 from main.
+# gs3 seed 0 (1214 s): -0.1269 (TV 50.7): above -0.149402, its seed 1 runs (it passes the screen if seed 1 gives
+# more than -0.1225, or goes on to seeds 2-4 if more than -0.1265 [the 0.002 extension]). tau0.005 seed 0 (701 s):
+# -0.1519 (TV 26.6): below -0.149402, it fails; seed 1 not run.
+# Amended at 07:23, while gs3's seed 1 was at episode 940 (-0.1633 there), before any run of this one:
+#   gs2ma1: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams model_actions:1
+#     the seventh preset with model_actions 1 is round 18's gs2ma1 (the sixth with gradient_steps 2 and model_actions
+#     1: the same settings, the same machine and form), whose seeds 0-1 are -0.1391, -0.1120 (mean -0.125544,
+#     p18_gs2ma1_seed0/1.csv): 0.00084 below the seventh preset's -0.124701, inside this rule's 0.002, so by the rule it
+#     goes on to seeds 2-4 (p20_gs2ma1_seed<N>.csv; about 27 minutes a run). Choice as above (IQM over seeds 0-4 above
+#     -0.132101, median TV <= 35.8). Its held-out seeds, if it is chosen, are for a later session.
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
