@@ -41,6 +41,7 @@
 #     p18_gs2ma1_seed0/1.csv): 0.00084 below the seventh preset's -0.124701, inside this rule's 0.002, so by the rule it
 #     goes on to seeds 2-4 (p20_gs2ma1_seed<N>.csv; about 27 minutes a run). Choice as above (IQM over seeds 0-4 above
 #     -0.132101, median TV <= 35.8). Its held-out seeds, if it is chosen, are for a later session.
+# gs3 seed 1 (973 s): -0.1633 (TV 33.6): mean -0.145135 against -0.124701 (and -0.126701 with the 0.002): it fails.
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
