@@ -45,3 +45,12 @@
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
+gs3:
+  csv: p20_gs3.csv
+  settings: "the seventh preset with gradient_steps: 3"
+gs4:
+  csv: p20_gs4.csv
+  settings: "the seventh preset with gradient_steps: 4"
+tau0.005:
+  csv: p20_tau0.005.csv
+  settings: "the seventh preset with tau: 0.005"
