@@ -42,6 +42,16 @@
 #     goes on to seeds 2-4 (p20_gs2ma1_seed<N>.csv; about 27 minutes a run). Choice as above (IQM over seeds 0-4 above
 #     -0.132101, median TV <= 35.8). Its held-out seeds, if it is chosen, are for a later session.
 # gs3 seed 1 (973 s): -0.1633 (TV 33.6): mean -0.145135 against -0.124701 (and -0.126701 with the 0.002): it fails.
+# gs2ma1 seeds 2 and 3 (side by side, 1003 s and 992 s): -0.1387 (TV 39.1), -0.1412 (TV 38.2). With seeds 0-1 its
+# IQM over seeds 0-4 is above -0.132101 if and only if seed 4 gives more than -0.11851 (the seventh's seed 4 -0.1162,
+# the sixth's -0.1323), and its median TV is <= 35.8 only if seed 4's TV is. Seed 4 runs (from 07:39).
+# Amended at 07:43, while gs2ma1's seed 4 was at episode 160 (no result of it seen), before any run of this one, under
+# the same rules (p20_<name>_seed<N>.csv), on the free core:
+#   lr5e-4: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams learning_rate:0.0005
+#     two updates per step at half the rate: about the sixth preset's parameter movement per environment step, made of
+#     two smaller steps on two batches (less SGD noise per step). GB-BNAF's greedy action is clip(150 dV/dx2), so noise
+#     in dV/dx2 is noise in u, which the quadratic control cost pays for; the deployed copies pay 3-4 times the optimal
+#     control cost. No pendulum preset has run at another constant rate.
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
