@@ -52,6 +52,11 @@
 #     two smaller steps on two batches (less SGD noise per step). GB-BNAF's greedy action is clip(150 dV/dx2), so noise
 #     in dV/dx2 is noise in u, which the quadratic control cost pays for; the deployed copies pay 3-4 times the optimal
 #     control cost. No pendulum preset has run at another constant rate.
+# lr5e-4 seed 0 (762 s): -0.1144 (TV 40.7; the seventh's -0.1254): above -0.149402, its seed 1 runs (queued at 07:53,
+# at episode 860 of seed 0, when -0.1144 there already bounded the final return from below); it passes the screen if
+# seed 1 gives more than -0.1350, and goes on to seeds 2-4 if more than -0.1390 (the 0.002 extension).
+# gs2ma1 seed 4 (1206 s): -0.1192 (TV 51.3). Over seeds 0-4 (p20_gs2ma1.csv): -0.1391, -0.1120, -0.1387, -0.1412,
+# -0.1192: IQM -0.132318 against -0.132101, median TV 39.1 against 35.8: it fails both (the IQM by 0.0002).
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
@@ -64,3 +69,9 @@ gs4:
 tau0.005:
   csv: p20_tau0.005.csv
   settings: "the seventh preset with tau: 0.005"
+gs2ma1:
+  csv: p20_gs2ma1.csv
+  settings: "the seventh preset with model_actions: 1 (seeds 0-1 from round 18's gs2ma1)"
+lr5e-4:
+  csv: p20_lr5e-4.csv
+  settings: "the seventh preset with learning_rate: 5e-4"
