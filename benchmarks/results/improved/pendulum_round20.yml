@@ -57,6 +57,9 @@
 # seed 1 gives more than -0.1350, and goes on to seeds 2-4 if more than -0.1390 (the 0.002 extension).
 # gs2ma1 seed 4 (1206 s): -0.1192 (TV 51.3). Over seeds 0-4 (p20_gs2ma1.csv): -0.1391, -0.1120, -0.1387, -0.1412,
 # -0.1192: IQM -0.132318 against -0.132101, median TV 39.1 against 35.8: it fails both (the IQM by 0.0002).
+# lr5e-4 seed 1 at episode 380 (08:00): -0.1176, which bounds its final return from below, so the mean over seeds 0-1
+# is at least -0.1160, above -0.124701: lr5e-4 passes the screen. Seeds 2-4 start at once (08:00; seeds 2-4 and the
+# choice are as the rule says; if chosen, seeds 5-9 are for the next session).
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
