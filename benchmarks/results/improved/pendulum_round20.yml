@@ -60,6 +60,10 @@
 # lr5e-4 seed 1 at episode 380 (08:00): -0.1176, which bounds its final return from below, so the mean over seeds 0-1
 # is at least -0.1160, above -0.124701: lr5e-4 passes the screen. Seeds 2-4 start at once (08:00; seeds 2-4 and the
 # choice are as the rule says; if chosen, seeds 5-9 are for the next session).
+# lr5e-4 seed 1 (778 s): -0.1014 (TV 39.0; the seventh's -0.1240), the best pendulum run of the project (before it
+# -0.1043, pact_tanh_seed1.csv; the command of pendulum_round18.yml's records finds it): mean over seeds 0-1 -0.1079
+# against -0.1247. For the choice its median TV must be <= 35.8, and seeds 0-1 have 40.7 and 39.0: seeds 2-4 all
+# need a TV <= 35.8.
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
