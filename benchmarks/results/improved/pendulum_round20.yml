@@ -64,6 +64,11 @@
 # -0.1043, pact_tanh_seed1.csv; the command of pendulum_round18.yml's records finds it): mean over seeds 0-1 -0.1079
 # against -0.1247. For the choice its median TV must be <= 35.8, and seeds 0-1 have 40.7 and 39.0: seeds 2-4 all
 # need a TV <= 35.8.
+# lr5e-4 seeds 2-4 (706 s, 720 s, 722 s): -0.1350 (TV 27.6), -0.1527 (TV 40.6), -0.1826 (TV 23.6). Over seeds 0-4
+# (p20_lr5e-4.csv): IQM -0.134024 against -0.132101, median -0.1350 (the seventh's -0.1254), median TV 39.0 against
+# 35.8: it fails the choice on both. **No candidate of round 20 is chosen; the seventh preset stays.** Report:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round20.yml \
+#       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round20/PENDULUM_ROUND20.md
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
