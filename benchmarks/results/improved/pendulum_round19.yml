@@ -50,6 +50,8 @@
 #   python -c "import csv, numpy as np; from scipy.stats import trim_mean; r=[float(x['greedy_return']) for x in
 #     csv.DictReader(open('benchmarks/results/improved/heldout_pendulum_p19_gs2.csv')) if x['episode']=='1000'];
 #     print(r, np.median(r), np.median(r) + 0.0322, trim_mean(r, 0.25))"
+# Run times (the workers' log, one core per run, seconds; descriptive only): seeds 2-4 827, 808, 684; held-out seeds
+# 5-9 717, 714, 726, 738, 642 (IMPROVED.md's "11-14 minutes a run").
 preset:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "the sixth pendulum preset (hyperparams/improved/gb_bnaf.yml)"
