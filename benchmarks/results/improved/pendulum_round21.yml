@@ -1,0 +1,31 @@
+# The pendulum, twentieth session (issue #17, 2026-12-25), round 21: half the learning rate of round 20 with
+# something against its chattering, and a rate between the two, on the seventh preset (the sixth with gradient_steps
+# 2, chosen in round 19 on seeds 0-4: pendulum_round19.yml; hyperparams/improved/gb_bnaf.yml). Written and committed
+# before any run of these.
+# What motivates them (seeds 0-4 only): round 20's lr5e-4 (the seventh preset with learning_rate 5e-4) gave the
+# project's two best pendulum seeds (-0.1144, -0.1014) and lost on seeds 2-4 (-0.1350, -0.1527, -0.1826; IQM -0.1340
+# against -0.1321), with a median TV of 39.0 against the choice's 35.8 (p20_lr5e-4.csv). Its greedy control
+# chatters more than the preset's (median TV 29.4): the centre's smoothness is the library's own term against it.
+#   lr5e-4csm3e-3: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams learning_rate:0.0005 centre_smoothness:0.003
+#     three times the preset's centre smoothness (1e-3) beside half its rate. 0.01 on the ReLU-era pendulum preset
+#     failed (-2.279 on seed 0, pendulum_interior.yml); 3e-3 has never run on the pendulum.
+#   lr7e-4: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams learning_rate:0.0007
+#     a rate between the preset's 1e-3 (IQM -0.1321, median TV 29.4) and round 20's 5e-4 (seeds 0-1 the best, TV 39.0).
+# The rule (rounds 18-20's, on the seventh preset): p21_<name>_seed<N>.csv, one core and one CSV per seed.
+# * Screen: the mean final greedy return (episode 1000, the deployed copy) over seeds 0-1 above the seventh preset's
+#   -0.124701 (-0.125417, -0.123985; p18_gs2_seed0/1.csv), or within 0.002 of it (round 19's extension: such a
+#   candidate goes on to seeds 2-4 too). Seed 0 first; seed 1 only if seed 0 is above -0.149402. If both pass, the
+#   one with the higher mean goes on first; the other only if the first fails the choice.
+# * Choice (seeds 0-4): IQM (scipy trim_mean 0.25) above the seventh preset's -0.132101 (p19_gs2.csv) with a median TV
+#   <= 35.8 (3 x the optimal 11.92). Then seeds 5-9 once (heldout_pendulum_p21_<name>_seed<N>.csv), and the candidate
+#   becomes the eighth preset (hyperparams/improved/gb_bnaf.yml).
+# Machine: the 2-core AMD EPYC VM of family 26 model 2 (Zen 5, AVX-512), one core per run.
+preset:
+  csv: p19_gs2.csv
+  settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
+lr5e-4csm3e-3:
+  csv: p21_lr5e-4csm3e-3.csv
+  settings: "the seventh preset with learning_rate: 5e-4 and centre_smoothness: 3e-3"
+lr7e-4:
+  csv: p21_lr7e-4.csv
+  settings: "the seventh preset with learning_rate: 7e-4"
