@@ -8,6 +8,7 @@ import pytest
 import torch as th
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.vec_env import VecNormalize
 
 from sb3_bnaf import BNAF, NAF, DecayingOrnsteinUhlenbeckNoise
 from sb3_bnaf.common.evaluation import greedy_return
@@ -18,7 +19,7 @@ STEPS = 110  # Van der Pol's steps per episode
 LEARNING_STARTS = 128  # after the second episode has started: that quiet episode is random, not scored
 
 
-def _trained(algo: type, episodes: int, greedy_every: int, seed: int = 0) -> tuple[object, list[float]]:
+def _trained(algo: type, episodes: int, greedy_every: int, seed: int = 0, **kwargs: object) -> tuple[object, list[float]]:
     env = Monitor(gym.make(ENV_ID))
     noise = DecayingOrnsteinUhlenbeckNoise(action_dim=1, decay_episodes=episodes, greedy_every=greedy_every)
     model = algo(
@@ -29,6 +30,7 @@ def _trained(algo: type, episodes: int, greedy_every: int, seed: int = 0) -> tup
         learning_starts=LEARNING_STARTS,
         batch_size=64,
         policy_kwargs=dict(net_arch=[32, 32], keep_best_greedy=True),
+        **kwargs,
     )
     model.learn(STEPS * episodes)
     return model, env.get_episode_rewards()
@@ -128,3 +130,34 @@ def test_a_learn_that_ends_inside_a_quiet_episode_acts_online_after_it() -> None
     assert model._greedy_selection.playing and model.policy.playing_net(False) is model.policy.q_net
     model.learn(STEPS - 20, reset_num_timesteps=False)  # the rest of it: played and scored as one episode
     assert model.policy.best_greedy_return.item() > -np.inf
+
+
+def test_model_selection_trains_the_same_run_and_deploys_a_better_copy(tmp_path) -> None:
+    """model_selection_every: the online network is the run's without it; the kept copy's return is exact and higher."""
+    quiet_only, scored = (_trained(NAF, 8, 2, model_selection_every=every)[0] for every in (0, 10))
+    for online, same in zip(quiet_only.policy.q_net.parameters(), scored.policy.q_net.parameters()):
+        assert th.equal(online, same)  # the scoring episodes neither train nor draw from a random generator
+    best = scored.policy.best_greedy_return.item()
+    assert best > quiet_only.policy.best_greedy_return.item() + 1.0  # measured: -1.69 against -7.25
+    assert greedy_return(scored, ENV_ID) == best  # the scored copy is deployed: the same actions, the same return
+    scored.save(tmp_path / "model.zip")
+    loaded = NAF.load(tmp_path / "model.zip")
+    assert loaded.model_selection_every == 10 and greedy_return(loaded, ENV_ID) == best
+
+
+def test_model_selection_errors() -> None:
+    for every in (-1, 2.5, True):
+        with pytest.raises(ValueError, match="model_selection_every must be an integer >= 0"):
+            NAF("MlpPolicy", ENV_ID, model_selection_every=every)
+    with pytest.raises(ValueError, match=r"needs policy_kwargs=dict\(keep_best_greedy=True\)"):
+        NAF("MlpPolicy", ENV_ID, model_selection_every=5)
+    noise = DecayingOrnsteinUhlenbeckNoise(action_dim=1, greedy_every=2)
+    normalised = NAF("MlpPolicy", VecNormalize(make_vec_env(ENV_ID)), action_noise=noise, model_selection_every=5,
+                     policy_kwargs=dict(keep_best_greedy=True))  # fmt: skip
+    with pytest.raises(ValueError, match="without VecNormalize's statistics"):
+        normalised.learn(10)
+    dropped_time = gym.wrappers.TransformObservation(gym.make(ENV_ID), lambda obs: obs[1:], gym.spaces.Box(-9, 9, (2,)))
+    wrapped = NAF("MlpPolicy", dropped_time, action_noise=noise, model_selection_every=5,
+                  policy_kwargs=dict(keep_best_greedy=True))  # fmt: skip
+    with pytest.raises(ValueError, match="a wrapper outside its spec"):
+        wrapped.learn(10)

@@ -28,6 +28,7 @@ def check_arguments(
     target_value_max: float | None = None,
     centre_smoothness: float = 0.0,
     centre_penalty_start: float = 0.0,
+    model_selection_every: int = 0,
 ) -> None:
     """Raise a ``ValueError`` naming the first argument of :class:`~sb3_bnaf.NAF` out of its range.
 
@@ -72,6 +73,10 @@ def check_arguments(
         or not (isinstance(target_value_max, numbers.Real) and np.isfinite(target_value_max))
     ):
         raise ValueError(f"target_value_max must be a finite number or None (None: off), got {target_value_max!r}")
+    if isinstance(model_selection_every, bool) or not (
+        isinstance(model_selection_every, (int, np.integer)) and model_selection_every >= 0
+    ):
+        raise ValueError(f"model_selection_every must be an integer >= 0 (0: off), got {model_selection_every!r}")
     if model_states and not model_actions:
         raise ValueError(
             f"model_states > 0 (got {model_states!r}) needs model_actions >= 1: the drawn states get the model's "

@@ -1,12 +1,17 @@
-"""Keeping the best policy of the noise-free training episodes (``keep_best_greedy``; not in the paper)."""
+"""Keeping the best policy of the noise-free training episodes (``keep_best_greedy``; not in the paper), and of
+greedy episodes of the problem's model played beside training (``model_selection_every``; not in the paper)."""
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.noise import ActionNoise
+from stable_baselines3.common.vec_env import VecEnv
 
+from sb3_bnaf.common.evaluation import greedy_return
 from sb3_bnaf.common.noise import DecayingOrnsteinUhlenbeckNoise
 
 
@@ -79,7 +84,91 @@ class GreedyEpisodeSelection:
             return
         self.episode_return += float(rewards[0])
         if dones[0]:
-            if self.episode_return > self.policy.best_greedy_return.item():
-                self.policy.q_net_best.load_state_dict(self.policy.q_net_candidate.state_dict())
-                self.policy.best_greedy_return.fill_(self.episode_return)
+            keep_if_best(self.policy, self.policy.q_net_candidate, self.episode_return)
             self.playing = self.policy.playing_candidate = False
+
+
+def keep_if_best(policy: Any, network: Any, episode_return: float) -> None:
+    """Make ``network`` the kept copy if ``episode_return`` beats the kept copy's (``keep_best_greedy``)."""
+    if episode_return > policy.best_greedy_return.item():
+        policy.q_net_best.load_state_dict(network.state_dict())
+        policy.best_greedy_return.fill_(episode_return)
+
+
+class _OnlinePolicy:
+    """``predict()`` of the acting network: the policy's own path (numpy or torch), with its kept copy and
+    quiet-episode candidate set aside, so that a scored network's return is the one its kept copy deploys."""
+
+    def __init__(self, policy: Any) -> None:
+        self.policy = policy
+
+    def predict(self, observation: np.ndarray, deterministic: bool = True) -> tuple[np.ndarray, None]:
+        # deterministic=False selects the acting network (playing_net); the policy adds no noise itself.
+        return self.policy.predict(observation, deterministic=False)[0], None
+
+
+class ModelEpisodeSelection:
+    """Scores the acting network by a greedy episode of the problem's model every k steps; keeps the best copy.
+
+    ``model_selection_every = k`` (with ``keep_best_greedy=True``): after the updates of every k-th
+    environment step the acting network plays one noise-free episode of a private copy of the
+    training environment, the problem's own simulator. On this package's deterministic problems
+    that return is the network's exact greedy return, and the network becomes the kept copy
+    (``q_net_best``) if it beats every copy scored so far, by quiet training episodes or by this.
+    The kept copy is only ever deployed: the rollouts, the updates and the random generators are
+    those of the same run without the option, and the model's steps are no training data (nothing
+    of them enters the replay buffer). It is model-based, as ``model_actions``: a selection among
+    the policies training passes through, at the price of one simulated episode per k steps, to be
+    compared with model-free peers as such.
+
+    Parameters
+    ----------
+    policy:
+        A :class:`~sb3_bnaf.common.policies.QuadraticPolicy` built with ``keep_best_greedy=True``.
+    every:
+        k, the environment steps between two scored episodes (>= 1).
+    """
+
+    def __init__(self, policy: Any, every: int) -> None:
+        if not policy.keep_best_greedy:
+            raise ValueError(
+                f"model_selection_every={every!r} scores networks for the kept copy: it needs "
+                "policy_kwargs=dict(keep_best_greedy=True) (with noise_greedy_every: k)"
+            )
+        self.policy = policy
+        self.every = every
+        self.env: gym.Env | None = None
+
+    def bind(self, env: VecEnv, vec_normalize_env: Any) -> None:
+        """Make the private copy of the training environment (from its registered spec).
+
+        Raises
+        ------
+        ValueError
+            If the environment is normalised, unregistered, or its copy sees other spaces (a wrapper
+            outside the registered environment).
+        """
+        if vec_normalize_env is not None:
+            raise ValueError("model_selection_every > 0 plays the registered environment, without VecNormalize's statistics")
+        spec = env.get_attr("spec", [0])[0]
+        if spec is None:
+            raise ValueError("model_selection_every > 0 copies the training environment from its registered spec: it has none")
+        # Without the wrappers around the registered environment (Monitor, the Zoo's): the spaces are checked below.
+        copy = gym.make(dataclasses.replace(spec, additional_wrappers=()))
+        if copy.observation_space != env.observation_space or copy.action_space != env.action_space:
+            raise ValueError(
+                f"model_selection_every > 0: a copy of {spec.id} has the spaces {copy.observation_space}, {copy.action_space} "
+                f"where the training environment has {env.observation_space}, {env.action_space} (a wrapper outside its spec)"
+            )
+        self.env = copy
+
+    def after_updates(self, num_timesteps: int) -> None:
+        """On every k-th step, score the acting network and keep it if it is the best so far."""
+        if num_timesteps % self.every or self.env is None:
+            return
+        playing = self.policy.playing_candidate
+        self.policy.playing_candidate = False  # a quiet episode under way goes on with its candidate afterwards
+        try:
+            keep_if_best(self.policy, self.policy.acting_net, greedy_return(_OnlinePolicy(self.policy), self.env))
+        finally:
+            self.policy.playing_candidate = playing

@@ -30,7 +30,7 @@ from sb3_bnaf.common.numerics import flush_denormals
 from sb3_bnaf.common.policies import QuadraticPolicy, renamed_dt_k
 from sb3_bnaf.common.q_network import QuadraticQNetwork
 from sb3_bnaf.common.quadratic import QuadraticParts
-from sb3_bnaf.common.selection import GreedyEpisodeSelection
+from sb3_bnaf.common.selection import GreedyEpisodeSelection, ModelEpisodeSelection
 from sb3_bnaf.naf.policies import MlpPolicy, NAFPolicy
 
 SelfNAF = TypeVar("SelfNAF", bound="NAF")
@@ -85,6 +85,8 @@ class NAF(OffPolicyAlgorithm):
     :param centre_smoothness: beyond the paper, off by default (0): the weight of the mean squared step of the
         centre between the consecutive states of a replayed transition, ||(mu~(s') - mu~(s)) / s_U||^2 in
         half-ranges of U (CAPS' temporal term, on the centre; NAF's centre is mu). GB-BNAF needs ``create_graph=True``
+    :param model_selection_every: beyond the paper, off by default (0; needs ``keep_best_greedy=True``): every k steps the
+        acting network plays a greedy episode of the problem's model, kept if the best (``ModelEpisodeSelection``)
     :param torch_compile: compile the update with ``torch.compile``: the loss and, by ``torch.func.grad``, its
         gradient in one graph (GB-BNAF: the loss, then ``backward()``). See docs/benchmark/THROUGHPUT.md for the
         measured gain on CPU; the first update of a process compiles for 8-30 s; needs a C++ compiler
@@ -128,6 +130,7 @@ class NAF(OffPolicyAlgorithm):
         model_states: int = 0,
         target_value_max: float | None = None,
         centre_smoothness: float = 0.0,
+        model_selection_every: int = 0,
         torch_compile: bool = False,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
@@ -139,9 +142,9 @@ class NAF(OffPolicyAlgorithm):
     ) -> None:
         check_arguments(
             batch_size=batch_size, tau=tau, gamma=gamma, loss=loss, max_grad_norm=max_grad_norm, centre_penalty=centre_penalty,
-            centre_penalty_start=centre_penalty_start, hjb_weight=hjb_weight, n_steps=n_steps,
+            centre_penalty_start=centre_penalty_start, hjb_weight=hjb_weight, target_value_max=target_value_max,
             optimize_memory_usage=optimize_memory_usage, model_actions=model_actions, model_states=model_states,
-            target_value_max=target_value_max, centre_smoothness=centre_smoothness,
+            n_steps=n_steps, centre_smoothness=centre_smoothness, model_selection_every=model_selection_every,
         )  # fmt: skip
         if learning_starts is None:
             learning_starts = int(batch_size)
@@ -180,6 +183,7 @@ class NAF(OffPolicyAlgorithm):
         self.model_states = int(model_states)
         self.target_value_max = None if target_value_max is None else float(target_value_max)
         self.centre_smoothness = float(centre_smoothness)
+        self.model_selection_every = int(model_selection_every)
         #: The environment's (integrator, substeps), for model_actions' transitions (kept when saved).
         self.model_integrator: tuple[str, int] | None = None
         self.torch_compile = bool(torch_compile)
@@ -221,20 +225,19 @@ class NAF(OffPolicyAlgorithm):
             )
             compile_loss = False
         if compile_loss and self.q_net.centre_source.needs_value_gradient:
-            # GB-BNAF takes grad_x V by autograd inside the loss: the graph breaks there, torch.func.grad
-            # does not apply, and the compiled loss measured slower than the eager one
-            # (docs/benchmark/THROUGHPUT.md). With create_graph=True it cannot
-            # compile at all, and its retain_graph=True needs AOTAutograd's donated buffers off, a
-            # process-wide switch. So GB-BNAF always trains with the eager loss.
+            # GB-BNAF takes grad_x V by autograd inside the loss: the graph breaks there, torch.func.grad does not
+            # apply, and the compiled loss measured slower than the eager one (docs/benchmark/THROUGHPUT.md). With
+            # create_graph=True it cannot compile at all, and its retain_graph=True needs AOTAutograd's donated
+            # buffers off, a process-wide switch. So GB-BNAF always trains with the eager loss.
             warnings.warn(
                 f"{type(self).__name__}: torch_compile=True is not used (the centre grad_x V is taken by autograd "
                 "inside the loss, which the compiled loss ran slower than the eager one); training with the eager loss",
                 stacklevel=2,
             )
             compile_loss = False
-        # torch.compile fuses the loss's forward and backward (one graph instead of ~100 small ops).
+        # torch.compile fuses the loss's forward and backward (one graph instead of ~100 small ops); compiled,
+        # torch.func.grad makes forward and backward one graph.
         self._loss_function = compiled_bellman_loss() if compile_loss else bellman_loss
-        # Compiled, torch.func.grad makes forward and backward one graph.
         self._loss_and_gradients = compiled_loss_and_gradients() if compile_loss else None
         self._bellman_loss_module = BellmanLoss(self.q_net, self.q_net_target, self._model_transitions)
         self._params = list(self.q_net.parameters())
@@ -249,6 +252,8 @@ class NAF(OffPolicyAlgorithm):
         self._batch_norm_stats_target = get_parameters_by_name(self.q_net_target, ["running_"])
         self._batch_norm_stats_average = [] if average is None else get_parameters_by_name(average, ["running_"])
         self._greedy_selection = GreedyEpisodeSelection(self.policy) if self.policy.keep_best_greedy else None
+        every = self.model_selection_every
+        self._model_selection = ModelEpisodeSelection(self.policy, every) if every else None
 
     def _make_hjb_residual(self) -> HJBResidual:
         require_problem(self.policy, "hjb_weight > 0")
@@ -283,9 +288,8 @@ class NAF(OffPolicyAlgorithm):
             self.policy_kwargs["dt_k"] = self.env.get_attr("dt_k", [0])[0]
 
     def train(self, gradient_steps: int, batch_size: int = 128) -> None:
-        # As TD3: the online network trains in training mode (batch norm, dropout in an extractor). The
-        # default networks (a flattening extractor, an MLP of a plain activation) behave the same in
-        # both modes, so they skip the switch, which walks the modules twice a step (here and in the rollout).
+        # As TD3, the online network trains in training mode (batch norm, dropout in an extractor); the default networks
+        # behave the same in both modes and skip the switch, which walks the modules twice a step.
         if self._mode_dependent:
             self.policy.set_training_mode(True)
         self._update_learning_rate(self.policy.optimizer)
@@ -296,6 +300,8 @@ class NAF(OffPolicyAlgorithm):
                 f"{type(self).__name__}: the loss became {loss_value} after {self._n_updates} updates; "
                 f"lower the learning_rate (now {self.lr_schedule(self._current_progress_remaining):g}) or set max_grad_norm"
             )
+        if self._model_selection is not None:
+            self._model_selection.after_updates(self.num_timesteps)
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
         self.logger.record("train/loss", loss_value)
 
@@ -380,6 +386,8 @@ class NAF(OffPolicyAlgorithm):
         episode_continues = not reset_num_timesteps and self._last_obs is not None
         if self._greedy_selection is not None:
             self._greedy_selection.check(self.action_noise, self.n_envs)
+        if self._model_selection is not None:
+            self._model_selection.bind(self.env, self._vec_normalize_env)  # type: ignore[arg-type]
         with learn_start(self.action_noise, episode_continues):
             return super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
 
@@ -424,7 +432,7 @@ class NAF(OffPolicyAlgorithm):
         excluded = [
             "q_net", "q_net_target", "_params", "_target_params", "_average_params", "_batch_norm_stats",
             "_batch_norm_stats_target", "_mode_dependent", "_last_parts", "_loss_function", "_loss_and_gradients",
-            "_bellman_loss_module", "_hjb", "_model_transitions", "_greedy_selection",
+            "_bellman_loss_module", "_hjb", "_model_transitions", "_greedy_selection", "_model_selection",
         ]  # fmt: skip
         return [*super()._excluded_save_params(), *excluded]
 
