@@ -20,6 +20,21 @@
 #   <= 35.8 (3 x the optimal 11.92). Then seeds 5-9 once (heldout_pendulum_p21_<name>_seed<N>.csv), and the candidate
 #   becomes the eighth preset (hyperparams/improved/gb_bnaf.yml).
 # Machine: the 2-core AMD EPYC VM of family 26 model 2 (Zen 5, AVX-512), one core per run.
+# lr5e-4csm3e-3 seed 0 (751 s): -0.2153 (TV 25.8); lr7e-4 seed 0 (774 s): -0.1667 (TV 12.0; the preset's -0.1254).
+# Both are below -0.149402: both fail; seeds 1 not run.
+# Amended at 09:40, before any run of this one, under the same rules (p21_<name>_seed<N>.csv):
+#   ms10: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams model_selection_every:10
+#     a new option (e8a9902, sb3_bnaf/common/selection.py ModelEpisodeSelection): every 10 environment steps the
+#     acting network plays one greedy episode of a private copy of the environment (the problem's simulator) and
+#     becomes the deployed copy if its return beats every copy scored so far (by the quiet training episodes too).
+#     The rollouts, updates and random generators are the preset's (test_selection.py checks the online network
+#     is the same), so each seed's run is the preset's run with 5000 more candidates for the deployed copy than the
+#     200 quiet episodes. What motivates it (seeds 0-4 only): the online network at episode 1000 is far worse than
+#     the kept copy (p21 lr7e-4 seed 0: online -1.7100, kept -0.1667; return_parts_round19.md), so the policies a
+#     run passes through differ widely from one update to the next, and the kept copies improve late (episodes
+#     800-920). Model-based, like model_actions: a simulated episode per 10 steps (21 ms here for the preset's
+#     network, about 105 s a run), no training data. The seed-0 gate cannot stop it (its seed 0 is at least the
+#     preset's -0.1254 but for the float32 rounding of the quiet episodes' rewards): seeds 0 and 1 run side by side.
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
@@ -29,3 +44,6 @@ lr5e-4csm3e-3:
 lr7e-4:
   csv: p21_lr7e-4.csv
   settings: "the seventh preset with learning_rate: 7e-4"
+ms10:
+  csv: p21_ms10.csv
+  settings: "the seventh preset with model_selection_every: 10 (a greedy episode of the problem's model every 10 steps)"
