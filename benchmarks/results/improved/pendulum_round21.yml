@@ -22,7 +22,7 @@
 # Machine: the 2-core AMD EPYC VM of family 26 model 2 (Zen 5, AVX-512), one core per run.
 # lr5e-4csm3e-3 seed 0 (751 s): -0.2153 (TV 25.8); lr7e-4 seed 0 (774 s): -0.1667 (TV 12.0; the preset's -0.1254).
 # Both are below -0.149402: both fail; seeds 1 not run.
-# Amended at 09:40, before any run of this one, under the same rules (p21_<name>_seed<N>.csv):
+# Amended at 09:06 [first written 09:40 by mistake; corrected at 09:09], before any run of this one, under the same rules (p21_<name>_seed<N>.csv):
 #   ms10: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams model_selection_every:10
 #     a new option (e8a9902, sb3_bnaf/common/selection.py ModelEpisodeSelection): every 10 environment steps the
 #     acting network plays one greedy episode of a private copy of the environment (the problem's simulator) and
