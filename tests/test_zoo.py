@@ -274,6 +274,7 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         target_value_max=0.0,
         noise_greedy_every=5,
         keep_best_greedy=True,
+        model_selection_every=10,
     )
     try:
         set_search_options(True, has_problem=True)
@@ -312,6 +313,9 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert model.model_actions == 4 and model._model_transitions.num_actions == 4
         assert model.model_states == 64 and model._model_transitions.num_states == 64
         assert model.target_value_max == 0.0 and kwargs["action_noise"].greedy_every == 5
+        assert model.model_selection_every == 10 and model._model_selection.every == 10
+        without_kept_copy = sample_bnaf_params(_fixed(squash="clip", **{**options, "keep_best_greedy": False}), 1, 1, {})
+        assert "model_selection_every" not in without_kept_copy  # nothing to deploy the scored networks as
         assert model.centre_smoothness == 1e-2 and "centre_smoothness" in sample_naf_params(_fixed(**options), 1, 1, {})
         no_model = sample_bnaf_params(_fixed(squash="clip", **{**options, "model_actions": 0}), 1, 1, {})
         assert "model_states" not in no_model  # drawn states need the drawn actions
@@ -324,7 +328,8 @@ def test_samplers_search_the_options_beyond_the_paper_only_when_asked() -> None:
         assert "centre_smoothness" not in gb_without_graph  # its greedy action would have no gradient
         set_search_options(True, has_problem=False)  # e.g. Pendulum-v1: no HJB term
         kwargs = sample_bnaf_params(_fixed(squash="clip", **options), 1, 1, {})
-        assert not {"hjb_weight", "model_actions", "model_states", "target_value_max"} & set(kwargs) and kwargs["n_steps"] == 5
+        assert not {"hjb_weight", "model_actions", "model_states", "target_value_max", "model_selection_every"} & set(kwargs)
+        assert kwargs["n_steps"] == 5
         assert "scale_time" not in kwargs["policy_kwargs"]
     finally:
         set_search_options(False)
@@ -941,10 +946,12 @@ IMPROVED_FILES = sorted((hyperparams_folder() / "improved").glob("*.yml"))
 OPTION_KEYS = {
     "model_actions", "model_states", "target_value_max", "centre_penalty", "centre_penalty_start", "centre_smoothness",
     "hjb_weight", "n_steps", "noise_greedy_every", "noise_final_factor", "gradient_steps", "learning_rate",
+    "model_selection_every",
 }  # fmt: skip
 #: The option keys that the algorithm keeps as attributes of the same name.
 MODEL_ATTRIBUTE_KEYS = {
     "model_actions", "model_states", "target_value_max", "centre_penalty", "centre_penalty_start", "centre_smoothness",
+    "model_selection_every",
 }  # fmt: skip
 #: The policy keywords a preset may change or add to the authors' policy_kwargs: the options beyond the paper.
 POLICY_OPTION_KEYS = {"keep_best_greedy", "n_value_networks", "average_tau", "scale_time", "create_graph", "activation_fn"}

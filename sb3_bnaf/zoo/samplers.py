@@ -47,10 +47,11 @@ def set_search_options(enabled: bool, has_problem: bool = True) -> None:
     :param enabled: search ``n_steps``, ``n_value_networks``, ``centre_penalty`` (with ``centre_penalty_start``),
         ``centre_smoothness``, ``average_tau``, ``hjb_weight``, ``activation`` (the hidden layers', :data:`ACTIVATIONS`),
         ``scale_time``, ``model_actions``, ``model_states``, ``target_value_max``, ``noise_greedy_every`` (with
-        ``keep_best_greedy`` where it is not 0) and ``lr_schedule`` (the learning rate constant or decaying linearly to 0).
+        ``keep_best_greedy`` where it is not 0, and ``model_selection_every`` with that) and ``lr_schedule`` (the
+        learning rate constant or decaying linearly to 0).
     :param has_problem: whether the environment exposes its problem (``hjb_weight``, ``scale_time``,
-        ``model_actions``, ``model_states`` and ``target_value_max`` are searched only then: they need f, g, q,
-        r, the horizon T, the whole model, rewards known to be <= 0).
+        ``model_actions``, ``model_states``, ``target_value_max`` and ``model_selection_every`` are searched only then:
+        they need f, g, q, r, the horizon T, the whole model, rewards known to be <= 0, a registered simulator).
     """
     global _search_options, _search_with_problem
     _search_options, _search_with_problem = bool(enabled), bool(enabled and has_problem)
@@ -83,6 +84,8 @@ def _suggest_options(trial: optuna.Trial, params: dict[str, Any], free_centre: b
     params["noise_greedy_every"] = trial.suggest_categorical("noise_greedy_every", [0, 2, 5])
     if params["noise_greedy_every"]:  # the deployed policy: the best network those quiet episodes played
         params["keep_best_greedy"] = trial.suggest_categorical("keep_best_greedy", [False, True])
+        if params["keep_best_greedy"] and _search_with_problem:  # and of greedy episodes of the problem's model
+            params["model_selection_every"] = trial.suggest_categorical("model_selection_every", [0, 10])
     # 0: no averaged network (the policy acts with the online one).
     params["average_tau"] = trial.suggest_categorical("average_tau", [0.0, 0.01, 0.05])
     # "linear": the Zoo's lin_<rate>, down to 0 at the run's end (a final policy that has stopped moving).
