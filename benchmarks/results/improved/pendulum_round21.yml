@@ -35,6 +35,9 @@
 #     800-920). Model-based, like model_actions: a simulated episode per 10 steps (21 ms here for the preset's
 #     network, about 105 s a run), no training data. The seed-0 gate cannot stop it (its seed 0 is at least the
 #     preset's -0.1254 but for the float32 rounding of the quiet episodes' rewards): seeds 0 and 1 run side by side.
+# ms10 at 09:17: seed 0 at episode 780 -0.1038 (TV 36.7), seed 1 at episode 800 -0.1010 (TV 21.0); the deployed
+# copy's return never falls, so these bound the final returns from below: the mean over seeds 0-1 is at least
+# -0.1024, above -0.124701: ms10 passes the screen. Seeds 2-4 queued at once (09:18), on the cores as seeds 0-1 end.
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
