@@ -37,7 +37,7 @@
 #     preset's -0.1254 but for the float32 rounding of the quiet episodes' rewards): seeds 0 and 1 run side by side.
 # ms10 at 09:17: seed 0 at episode 780 -0.1038 (TV 36.7), seed 1 at episode 800 -0.1010 (TV 21.0); the deployed
 # copy's return never falls, so these bound the final returns from below: the mean over seeds 0-1 is at least
-# -0.1024, above -0.124701: ms10 passes the screen. Seeds 2-4 queued at once (09:18), on the cores as seeds 0-1 end.
+# -0.1024, above -0.124701: ms10 passes the screen. Seeds 2-4 queued at once (09:17), on the cores as seeds 0-1 end.
 # Amended at 09:17, before seeds 2-4 of ms10 have any result (for the session's compute; rounds 16-17 had the same
 # clause): if seeds 0-3 decide the choice whatever seed 4 gives (the IQM with seed 4 at -inf, i.e. the mean of the
 # three lowest of seeds 0-3, above -0.132101, and the third smallest TV of seeds 0-3 <= 35.8), seeds 5-9 may be
