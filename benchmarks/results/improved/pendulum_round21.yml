@@ -42,6 +42,9 @@
 # clause): if seeds 0-3 decide the choice whatever seed 4 gives (the IQM with seed 4 at -inf, i.e. the mean of the
 # three lowest of seeds 0-3, above -0.132101, and the third smallest TV of seeds 0-3 <= 35.8), seeds 5-9 may be
 # queued while seed 4 runs; if seeds 0-3 decide it fails whatever seed 4 gives, seed 4 is stopped.
+# ms10 seeds 0-1 (756 s, 743 s): -0.1038 (TV 36.7; the preset's -0.1254), -0.0944 (TV 17.9; the preset's -0.1240),
+# mean -0.0991 against -0.124701: it passes the screen. Seed 1's is the best pendulum run of the project (before it
+# -0.1014, p20_lr5e-4_seed1.csv).
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
