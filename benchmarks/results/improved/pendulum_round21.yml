@@ -45,6 +45,10 @@
 # ms10 seeds 0-1 (756 s, 743 s): -0.1038 (TV 36.7; the preset's -0.1254), -0.0944 (TV 17.9; the preset's -0.1240),
 # mean -0.0991 against -0.124701: it passes the screen. Seed 1's is the best pendulum run of the project (before it
 # -0.1014, p20_lr5e-4_seed1.csv).
+# ms10 seeds 2-3 (863 s, 862 s, side by side): -0.1093 (TV 35.3), -0.1246 (TV 36.7). Seeds 0-3 do not decide the
+# choice: its IQM over seeds 0-4 is above -0.132101 whatever seed 4 gives (at worst -0.1125, the mean of the three
+# lowest of seeds 0-3), but its median TV is <= 35.8 if and only if seed 4's TV is (seeds 0-3: 36.7, 17.9, 35.3,
+# 36.7). Seeds 5-9 wait for seed 4 (from 09:34).
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
