@@ -49,6 +49,14 @@
 # choice: its IQM over seeds 0-4 is above -0.132101 whatever seed 4 gives (at worst -0.1125, the mean of the three
 # lowest of seeds 0-3), but its median TV is <= 35.8 if and only if seed 4's TV is (seeds 0-3: 36.7, 17.9, 35.3,
 # 36.7). Seeds 5-9 wait for seed 4 (from 09:34).
+# Amended at 09:35, while ms10's seed 4 runs (no result of it seen), before any run of this one, under the same
+# rules (p21_<name>_seed<N>.csv), on the free core:
+#   ms10gs1: --conf-file hyperparams/improved/gb_bnaf.yml --hyperparams model_selection_every:10 gradient_steps:1
+#     the sixth preset (one update per step) with the model's selection: its runs are the sixth's runs (p16, whose
+#     median TV over seeds 0-4 is 27.2 against the seventh's 29.4) with 5000 more candidates for the deployed copy.
+#     If ms10 fails the choice, ms10gs1 is screened and chosen as the rule says (against the seventh preset). If ms10
+#     is chosen (the eighth preset), ms10gs1 is measured against it instead: screen above ms10's -0.099070 over seeds
+#     0-1 (or within 0.002), choice IQM above ms10's over seeds 0-4, median TV <= 35.8.
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
@@ -61,3 +69,6 @@ lr7e-4:
 ms10:
   csv: p21_ms10.csv
   settings: "the seventh preset with model_selection_every: 10 (a greedy episode of the problem's model every 10 steps)"
+ms10gs1:
+  csv: p21_ms10gs1.csv
+  settings: "the sixth preset (gradient_steps: 1) with model_selection_every: 10"
