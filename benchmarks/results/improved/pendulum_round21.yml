@@ -57,6 +57,8 @@
 #     If ms10 fails the choice, ms10gs1 is screened and chosen as the rule says (against the seventh preset). If ms10
 #     is chosen (the eighth preset), ms10gs1 is measured against it instead: screen above ms10's -0.099070 over seeds
 #     0-1 (or within 0.002), choice IQM above ms10's over seeds 0-4, median TV <= 35.8.
+# ms10gs1 seed 0 (510 s): -0.1151 (TV 41.5; the sixth's -0.1244, ms10's -0.1038): above -0.149402, its seed 1 runs
+# (from 09:45).
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
