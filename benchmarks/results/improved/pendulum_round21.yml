@@ -59,6 +59,13 @@
 #     0-1 (or within 0.002), choice IQM above ms10's over seeds 0-4, median TV <= 35.8.
 # ms10gs1 seed 0 (510 s): -0.1151 (TV 41.5; the sixth's -0.1244, ms10's -0.1038): above -0.149402, its seed 1 runs
 # (from 09:45).
+# ms10 seed 4 (795 s): -0.1162 (TV 15.6), the preset's own seed 4 (-0.1162, TV 15.6: no scored network beat its
+# quiet episodes' best). Over seeds 0-4 (p21_ms10.csv, the concatenation of p21_ms10_seed<N>.csv): -0.1038, -0.0944,
+# -0.1093, -0.1246, -0.1162: IQM -0.109744 against -0.132101, median -0.1093 (the seventh's -0.1254), median TV 35.34
+# against 35.8: **ms10 is chosen, the eighth pendulum preset** (hyperparams/improved/gb_bnaf.yml:
+# model_selection_every 10). Seeds 5-9 started at once (09:49; heldout_pendulum_p21_ms10_seed<N>.csv). Figures:
+#   python -c "import pandas as pd; from scipy.stats import trim_mean; d = pd.read_csv('benchmarks/results/improved/p21_ms10.csv');
+#       d = d[d.episode == 1000]; print(trim_mean(d.greedy_return, 0.25), d.greedy_return.median(), d.total_variation.median())"
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
