@@ -26,7 +26,8 @@
 # third (target_n_steps.yml) tns_n3.csv; the fifth's and the second's stay as the record. Since 2026-12-25 (nineteenth
 # session) the pendulum's is the seventh's, p19_gs2.csv (pendulum_round19.yml), and the target problem's the fourth's,
 # t17_n5.csv (target_round17.yml; chosen 2026-12-24, added here in the nineteenth session); the sixth's and the
-# third's stay as the record.
+# third's stay as the record. Since the pendulum's eighth choice (2026-12-25 twentieth session, pendulum_round21.yml)
+# it is p21_ms10.csv; the seventh's stays as the record.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/peers_seeds0-4.yml --seeds 0,1,2,3,4 \
 #       --only gb_bnaf:sb3_bnaf/Pendulum-v0,ddpg:sb3_bnaf/Pendulum-v0,td3:sb3_bnaf/Pendulum-v0,sac:sb3_bnaf/Pendulum-v0,naf:sb3_bnaf/DubinsCar-v0,ddpg:sb3_bnaf/DubinsCar-v0,td3:sb3_bnaf/DubinsCar-v0,sac:sb3_bnaf/DubinsCar-v0,bnaf:sb3_bnaf/VanDerPol-v0,ddpg:sb3_bnaf/VanDerPol-v0,td3:sb3_bnaf/VanDerPol-v0,sac:sb3_bnaf/VanDerPol-v0,naf:sb3_bnaf/TargetProblem-v0,ddpg:sb3_bnaf/TargetProblem-v0,td3:sb3_bnaf/TargetProblem-v0,sac:sb3_bnaf/TargetProblem-v0 \
@@ -45,7 +46,10 @@ pendulum_p16:
   settings: "the sixth pendulum preset, the centre penalty from the run's middle (its choice's seeds)"
 pendulum_p19:
   csv: p19_gs2.csv
-  settings: "the pendulum preset, hyperparams/improved/gb_bnaf.yml (the seventh, two updates per step; its choice's seeds)"
+  settings: "the seventh pendulum preset, two updates per step (its choice's seeds)"
+pendulum_p21:
+  csv: p21_ms10.csv
+  settings: "the pendulum preset, hyperparams/improved/gb_bnaf.yml (the eighth, the model's selection every 10 steps; its choice's seeds)"
   preset: true
 paper:
   csv: ../paper.csv
