@@ -66,6 +66,8 @@
 # model_selection_every 10). Seeds 5-9 started at once (09:49; heldout_pendulum_p21_ms10_seed<N>.csv). Figures:
 #   python -c "import pandas as pd; from scipy.stats import trim_mean; d = pd.read_csv('benchmarks/results/improved/p21_ms10.csv');
 #       d = d[d.episode == 1000]; print(trim_mean(d.greedy_return, 0.25), d.greedy_return.median(), d.total_variation.median())"
+# ms10gs1 seed 1 (659 s): -0.1162 (TV 35.2): mean over seeds 0-1 -0.115635. ms10 being chosen, it is measured against
+# ms10's -0.099070 (and -0.101070 with the 0.002): it fails. (Against the seventh's -0.124701 it would have passed.)
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
