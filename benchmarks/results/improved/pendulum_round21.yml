@@ -68,6 +68,9 @@
 #       d = d[d.episode == 1000]; print(trim_mean(d.greedy_return, 0.25), d.greedy_return.median(), d.total_variation.median())"
 # ms10gs1 seed 1 (659 s): -0.1162 (TV 35.2): mean over seeds 0-1 -0.115635. ms10 being chosen, it is measured against
 # ms10's -0.099070 (and -0.101070 with the 0.002): it fails. (Against the seventh's -0.124701 it would have passed.)
+# Report:
+#   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round21.yml \
+#       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round21/PENDULUM_ROUND21.md
 preset:
   csv: p19_gs2.csv
   settings: "the seventh pendulum preset (the sixth with gradient_steps: 2; hyperparams/improved/gb_bnaf.yml)"
