@@ -68,6 +68,11 @@
 #       d = d[d.episode == 1000]; print(trim_mean(d.greedy_return, 0.25), d.greedy_return.median(), d.total_variation.median())"
 # ms10gs1 seed 1 (659 s): -0.1162 (TV 35.2): mean over seeds 0-1 -0.115635. ms10 being chosen, it is measured against
 # ms10's -0.099070 (and -0.101070 with the 0.002): it fails. (Against the seventh's -0.124701 it would have passed.)
+# A check of the option's claim on these runs (10:06): the training episodes of ms10's seeds 0-4 are the seventh
+# preset's, all 1000 returns and lengths of each seed's Monitor file the same as p18_gs2_seed0/1's and p19_gs2_seed2-4's:
+#   cd benchmarks/runs/improved && diff <(tail -n +3 p18_gs2_seed0/gb_bnaf/*/zoo/gb_bnaf/*/0.monitor.csv | cut -d, -f1,2) \
+#       <(tail -n +3 p21_ms10_seed0/gb_bnaf/*/zoo/gb_bnaf/*/0.monitor.csv | cut -d, -f1,2)    (prints nothing; so for 1-4)
+# so the gain is the selection alone: per seed +0.0217, +0.0296, +0.0376, +0.0255, 0.0000 (from the CSVs at episode 1000).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round21.yml \
 #       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round21/PENDULUM_ROUND21.md
