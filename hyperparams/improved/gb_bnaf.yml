@@ -7,7 +7,8 @@
 # Pendulum, the eighth choice (benchmarks/results/improved/pendulum_round21.yml): the seventh preset with the model's
 # selection (model_selection_every 10: every 10 steps the acting network plays a greedy episode of the problem's
 # simulator and is deployed if its return is the best so far; training is the seventh's); seeds 0-4: IQM -0.1097 (the
-# seventh's -0.1321), median TV 35.3 (2.97 x the optimal). Model-based. The seventh: this file with
+# seventh's -0.1321), median TV 35.3 (2.97 x the optimal); held out (seeds 5-9): median -0.1248 (gap 0.093, target
+# 0.10: met), IQM -0.1255, TV 2.24 x the optimal. Model-based. The seventh: this file with
 # --hyperparams model_selection_every:0.
 # Pendulum, the seventh choice (benchmarks/results/improved/pendulum_round19.yml): the sixth preset with two updates
 # per environment step (gradient_steps 2); seeds 0-4: IQM -0.1321 (the sixth's -0.1390), median TV 29.4 (2.47 x the

@@ -97,8 +97,18 @@
 #                                                                                     (heldout_pendulum_p19_gs2)
 # Result: -0.1559, -0.1514, -0.1432, -0.1407, -0.1586 (median -0.1514, gap 0.119; IQM -0.1502; TV median 30.6, 2.57 x
 # the optimal). Its median is 0.014 below the sixth's (-0.1375), its IQM 0.001 above (-0.1512: no stuck seed, the
-# sixth's seed 6 -0.8157). It is the pendulum's preset now (`preset: true`), as its rule says; pendulum_p16 stays as
+# sixth's seed 6 -0.8157). It was the pendulum's preset until the eighth choice (below), as its rule said; pendulum_p16 stays as
 # the record.
+# The pendulum's eighth choice (pendulum_round21.yml: model_selection_every 10 on the seventh preset), run once after
+# the choice (2026-12-25 twentieth session, the same VM and form), one seed per core and CSV
+# (heldout_pendulum_p21_ms10_seed<N>.csv, concatenated; they ran as --hyperparams model_selection_every:10 on the
+# seventh preset's file, the same entry):
+#   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
+#                                                                                     (heldout_pendulum_p21_ms10)
+# Result: -0.1295, -0.1279, -0.1248, -0.1109, -0.1237 (median -0.1248, gap 0.093: the target 0.10 met; IQM -0.1255;
+# TV median 26.7, 2.24 x the optimal). Each seed's training episodes are the seventh's on the same seed (the Monitor
+# files identical), so the gain is the selection alone: per seed +0.0264, +0.0235, +0.0184, +0.0298, +0.0348. It is
+# the pendulum's preset now (`preset: true`), as its rule says; pendulum_p19 stays as the record.
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \
@@ -192,7 +202,10 @@ pendulum_p16:
   settings: "the sixth pendulum preset (the fifth with hjb_weight: 0.3, centre_penalty: 1e-4 from the run's middle)"
 pendulum_p19:
   csv: heldout_pendulum_p19_gs2.csv
-  settings: "hyperparams/improved/gb_bnaf.yml (the sixth preset with gradient_steps: 2)"
+  settings: "the seventh pendulum preset (the sixth with gradient_steps: 2)"
+pendulum_p21:
+  csv: heldout_pendulum_p21_ms10.csv
+  settings: "hyperparams/improved/gb_bnaf.yml (the seventh preset with model_selection_every: 10)"
   preset: true
 target_n3:
   csv: heldout_target_n3.csv
