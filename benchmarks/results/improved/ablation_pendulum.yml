@@ -23,6 +23,16 @@
 #       "policy_kwargs:dict(net_arch=[256,128],create_graph=True)"   (pabl_cp1e-4s0.5_seedN.csv; the penalty reaches
 #       GB-BNAF's centre only with create_graph=True, so the two are one option here)
 # All of them together is the sixth preset's seeds 0-1 (p16_hjb0.3_cp1e-4_start0.5.csv).
+# The seventh and eighth presets (2026-12-25) added two updates per step (gradient_steps 2) and the model's selection
+# (model_selection_every 10, which needs keep_best_greedy's kept copy, so it is measured on top of the first preset's
+# keep_best_greedy: the row `select` is its comparison). Run in the twentieth session (the 2-core AMD EPYC VM, family
+# 26 model 2, Zen 5, AVX-512; one core per run), with --seeds 0 and --seeds 1:
+#   python -m sb3_bnaf.benchmark --workers 1 --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N \
+#       --hyperparams gradient_steps:2 \
+#       --csv benchmarks/results/improved/pabl_gs2_seedN.csv --runs-dir benchmarks/runs/improved/pabl_gs2_seedN
+#   the same with --hyperparams noise_greedy_every:5 "policy_kwargs:dict(net_arch=[256,128],keep_best_greedy=True)" \
+#       model_selection_every:10                                              (pabl_select_ms10_seedN.csv)
+# All of them together is the eighth preset's seeds 0-1 (p21_ms10.csv).
 paper:
   csv: ../paper.csv
   settings: "the authors' (hyperparams/gb_bnaf.yml)"
@@ -56,3 +66,12 @@ cp_middle_alone:
 all_of_them:
   csv: p16_hjb0.3_cp1e-4_start0.5.csv
   settings: "keep_best_greedy, hjb_weight: 0.3, centre_smoothness: 0.001, Tanh and centre_penalty: 1e-4 from the run's middle (the sixth preset)"
+gs2_alone:
+  csv: pabl_gs2.csv
+  settings: "gradient_steps: 2 alone (the seventh preset's)"
+select_ms10:
+  csv: pabl_select_ms10.csv
+  settings: "keep_best_greedy (with noise_greedy_every: 5) and model_selection_every: 10 (the eighth preset's, on the first's selection)"
+all_eight:
+  csv: p21_ms10.csv
+  settings: "all of them together (the eighth preset)"
