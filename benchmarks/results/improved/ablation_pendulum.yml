@@ -33,6 +33,10 @@
 #   the same with --hyperparams noise_greedy_every:5 "policy_kwargs:dict(net_arch=[256,128],keep_best_greedy=True)" \
 #       model_selection_every:10                                              (pabl_select_ms10_seedN.csv)
 # All of them together is the eighth preset's seeds 0-1 (p21_ms10.csv).
+# Result (224 s, 302 s, 246 s, 313 s a run): gradient_steps 2 alone -1.4888 (TV 60.3), -0.4697 (TV 73.6), mean -0.979
+# (the authors' -0.672); keep_best_greedy with model_selection_every 10 -0.1920 (TV 74.9), -0.1910 (TV 91.3), mean
+# -0.1915 (keep_best_greedy alone, select_pendulum.csv: -0.2276, -0.2202, mean -0.224); all of them (the eighth
+# preset) -0.1038, -0.0944, mean -0.0991 (pabl_<name>.csv: seeds 0-1 concatenated).
 paper:
   csv: ../paper.csv
   settings: "the authors' (hyperparams/gb_bnaf.yml)"
