@@ -10,7 +10,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import VecNormalize
 
-from sb3_bnaf import BNAF, NAF, DecayingOrnsteinUhlenbeckNoise
+from sb3_bnaf import BNAF, GBBNAF, NAF, DecayingOrnsteinUhlenbeckNoise
 from sb3_bnaf.common.evaluation import greedy_return
 from sb3_bnaf.common.selection import GreedyEpisodeSelection
 
@@ -29,8 +29,7 @@ def _trained(algo: type, episodes: int, greedy_every: int, seed: int = 0, **kwar
         seed=seed,
         learning_starts=LEARNING_STARTS,
         batch_size=64,
-        policy_kwargs=dict(net_arch=[32, 32], keep_best_greedy=True),
-        **kwargs,
+        **{"policy_kwargs": dict(net_arch=[32, 32], keep_best_greedy=True), **kwargs},
     )
     model.learn(STEPS * episodes)
     return model, env.get_episode_rewards()
@@ -145,6 +144,19 @@ def test_model_selection_trains_the_same_run_and_deploys_a_better_copy(tmp_path)
     assert loaded.model_selection_every == 10 and greedy_return(loaded, ENV_ID) == best
 
 
+def test_model_selection_on_the_gradient_based_centre() -> None:
+    """GB-BNAF's greedy action (autograd through V, with create_graph): the same training, the scored return deployed."""
+    quiet_only, scored = (
+        _trained(GBBNAF, 6, 2, model_selection_every=every, policy_kwargs=dict(net_arch=[32, 32], keep_best_greedy=True,
+                 create_graph=True, activation_fn=th.nn.Tanh))[0]
+        for every in (0, 10)
+    )  # fmt: skip
+    for online, same in zip(quiet_only.policy.q_net.parameters(), scored.policy.q_net.parameters()):
+        assert th.equal(online, same)
+    assert scored.policy.best_greedy_return.item() >= quiet_only.policy.best_greedy_return.item()
+    assert greedy_return(scored, ENV_ID) == scored.policy.best_greedy_return.item()
+
+
 def test_model_selection_errors() -> None:
     for every in (-1, 2.5, True):
         with pytest.raises(ValueError, match="model_selection_every must be an integer >= 0"):
@@ -156,8 +168,26 @@ def test_model_selection_errors() -> None:
                      policy_kwargs=dict(keep_best_greedy=True))  # fmt: skip
     with pytest.raises(ValueError, match="without VecNormalize's statistics"):
         normalised.learn(10)
-    dropped_time = gym.wrappers.TransformObservation(gym.make(ENV_ID), lambda obs: obs[1:], gym.spaces.Box(-9, 9, (2,)))
-    wrapped = NAF("MlpPolicy", dropped_time, action_noise=noise, model_selection_every=5,
+    rescaled = gym.wrappers.TransformReward(gym.make(ENV_ID), lambda reward: 10 * reward)  # the same spaces, another problem
+    wrapped = NAF("MlpPolicy", rescaled, action_noise=noise, model_selection_every=5,
                   policy_kwargs=dict(keep_best_greedy=True))  # fmt: skip
-    with pytest.raises(ValueError, match="a wrapper outside its spec"):
+    with pytest.raises(ValueError, match=r"without the wrappers \['TransformReward'\]"):
         wrapped.learn(10)
+    gym_pendulum = NAF("MlpPolicy", "Pendulum-v1", action_noise=noise, model_selection_every=5,
+                       policy_kwargs=dict(keep_best_greedy=True))  # fmt: skip
+    with pytest.raises(ValueError, match="the environment has no problem"):  # a random initial state: no exact score
+        gym_pendulum.learn(10)
+
+
+@pytest.mark.parametrize(("train_freq", "scored"), [(1, [130, 140, 150, 160]), (4, [132, 140, 152, 160])])
+def test_model_selection_scores_at_the_first_update_after_each_multiple_of_k(
+    monkeypatch: pytest.MonkeyPatch, train_freq: int, scored: list[int]
+) -> None:
+    noise = DecayingOrnsteinUhlenbeckNoise(action_dim=1, greedy_every=2)
+    model = NAF("MlpPolicy", ENV_ID, action_noise=noise, model_selection_every=10, policy_kwargs=dict(keep_best_greedy=True))
+    selection, calls = model._model_selection, []
+    selection.bind(model.env, None)
+    monkeypatch.setattr("sb3_bnaf.common.selection.greedy_return", lambda policy, env: calls.append(step) or -1.0)
+    for step in range(128, 161, train_freq):  # the updates of a run from learning_starts = 128
+        selection.after_updates(step)
+    assert calls == scored and model.policy.best_greedy_return.item() == -1.0

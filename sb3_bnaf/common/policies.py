@@ -85,7 +85,8 @@ class QuadraticPolicy(BasePolicy):
         False (default, the paper's). True: the policy also holds the best network of the noise-free
         training episodes (``q_net_best``, its return ``best_greedy_return``) and ``predict(deterministic=True)``
         acts with it, while the rollouts act with the online network; the algorithm fills it in
-        (:class:`~sb3_bnaf.common.selection.GreedyEpisodeSelection`; needs ``noise_greedy_every``; not in the paper).
+        (:class:`~sb3_bnaf.common.selection.GreedyEpisodeSelection`; needs ``noise_greedy_every``; not in the paper),
+        and with the algorithm's ``model_selection_every`` also from greedy episodes of the problem's simulator.
     problem:
         A :class:`~sb3_bnaf.problems.ControlAffineProblem`; the algorithms fill it in from the
         environment. RB-BNAF and GB-BNAF read r and g from it.

@@ -96,8 +96,8 @@ def keep_if_best(policy: Any, network: Any, episode_return: float) -> None:
 
 
 class _OnlinePolicy:
-    """``predict()`` of the acting network: the policy's own path (numpy or torch), with its kept copy and
-    quiet-episode candidate set aside, so that a scored network's return is the one its kept copy deploys."""
+    """``predict()`` of the acting network by the policy's own path (numpy or torch), so that a scored network's
+    return is the one its kept copy deploys (the caller sets a quiet episode's candidate aside)."""
 
     def __init__(self, policy: Any) -> None:
         self.policy = policy
@@ -126,7 +126,8 @@ class ModelEpisodeSelection:
     policy:
         A :class:`~sb3_bnaf.common.policies.QuadraticPolicy` built with ``keep_best_greedy=True``.
     every:
-        k, the environment steps between two scored episodes (>= 1).
+        k: an episode is scored at the first update at or after each multiple of k environment steps
+        (with ``train_freq`` 1, every k-th step).
     """
 
     def __init__(self, policy: Any, every: int) -> None:
@@ -138,6 +139,7 @@ class ModelEpisodeSelection:
         self.policy = policy
         self.every = every
         self.env: gym.Env | None = None
+        self._last_call: int | None = None  # the step count of the previous update (None: none in this learn())
 
     def bind(self, env: VecEnv, vec_normalize_env: Any) -> None:
         """Make the private copy of the training environment (from its registered spec).
@@ -145,16 +147,27 @@ class ModelEpisodeSelection:
         Raises
         ------
         ValueError
-            If the environment is normalised, unregistered, or its copy sees other spaces (a wrapper
-            outside the registered environment).
+            If the environment is normalised, not one of this package's problems (a deterministic one,
+            whose single episode is the exact return), unregistered, or wrapped by anything but SB3's
+            Monitor (the copy would play another problem).
         """
         if vec_normalize_env is not None:
             raise ValueError("model_selection_every > 0 plays the registered environment, without VecNormalize's statistics")
+        if not env.has_attr("problem"):
+            raise ValueError(
+                "model_selection_every > 0 scores a network by one episode, exact only on a deterministic problem of "
+                "this package: the environment has no problem"
+            )
         spec = env.get_attr("spec", [0])[0]
         if spec is None:
             raise ValueError("model_selection_every > 0 copies the training environment from its registered spec: it has none")
-        # Without the wrappers around the registered environment (Monitor, the Zoo's): the spaces are checked below.
-        copy = gym.make(dataclasses.replace(spec, additional_wrappers=()))
+        wrappers = [wrapper.name for wrapper in spec.additional_wrappers if wrapper.name != "Monitor"]
+        if wrappers:
+            raise ValueError(f"model_selection_every > 0 plays the registered environment, without the wrappers {wrappers}")
+        if self.env is not None:
+            self.env.close()
+        self._last_call = None
+        copy = gym.make(dataclasses.replace(spec, additional_wrappers=()))  # SB3's Monitor only counts
         if copy.observation_space != env.observation_space or copy.action_space != env.action_space:
             raise ValueError(
                 f"model_selection_every > 0: a copy of {spec.id} has the spaces {copy.observation_space}, {copy.action_space} "
@@ -163,8 +176,10 @@ class ModelEpisodeSelection:
         self.env = copy
 
     def after_updates(self, num_timesteps: int) -> None:
-        """On every k-th step, score the acting network and keep it if it is the best so far."""
-        if num_timesteps % self.every or self.env is None:
+        """At the first update at or after a multiple of k steps, score the acting network; keep it if the best."""
+        previous = num_timesteps - 1 if self._last_call is None else self._last_call
+        self._last_call = num_timesteps
+        if num_timesteps // self.every == previous // self.every or self.env is None:
             return
         playing = self.policy.playing_candidate
         self.policy.playing_candidate = False  # a quiet episode under way goes on with its candidate afterwards
