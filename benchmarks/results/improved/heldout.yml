@@ -107,8 +107,9 @@
 #                                                                                     (heldout_pendulum_p21_ms10)
 # Result: -0.1295, -0.1279, -0.1248, -0.1109, -0.1237 (median -0.1248, gap 0.093: the target 0.10 met; IQM -0.1255;
 # TV median 26.7, 2.24 x the optimal). Each seed's training episodes are the seventh's on the same seed (the Monitor
-# files identical), so the gain is the selection alone: per seed +0.0264, +0.0235, +0.0184, +0.0298, +0.0348. It is
-# the pendulum's preset now (`preset: true`), as its rule says; pendulum_p19 stays as the record.
+# files' returns and lengths identical), so the gain is the selection alone: per seed +0.0264, +0.0235, +0.0184, +0.0298, +0.0348. It is
+# the pendulum's preset now (`preset: true`), as its rule says; pendulum_p19 stays as the record (its command above
+# now needs model_selection_every:0 beside it, and pendulum_p16's gradient_steps:1 model_selection_every:0).
 # Report (`preset: true` marks the experiments chosen before these seeds ran: the comparison with the
 # baselines is theirs, not the best median on the held-out seeds):
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/heldout.yml --seeds 5,6,7,8,9 \

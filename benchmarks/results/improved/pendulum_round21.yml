@@ -73,6 +73,16 @@
 #   cd benchmarks/runs/improved && diff <(tail -n +3 p18_gs2_seed0/gb_bnaf/*/zoo/gb_bnaf/*/0.monitor.csv | cut -d, -f1,2) \
 #       <(tail -n +3 p21_ms10_seed0/gb_bnaf/*/zoo/gb_bnaf/*/0.monitor.csv | cut -d, -f1,2)    (prints nothing; so for 1-4)
 # so the gain is the selection alone: per seed +0.0217, +0.0296, +0.0376, +0.0255, 0.0000 (from the CSVs at episode 1000).
+# Corrections after the session's review (11:05; none touches a choice): [a] the motivation's "the project's two
+# best pendulum seeds (-0.1144, -0.1014)" (from round 20's report) is wrong for -0.1144: -0.1043 (pact_tanh_seed1.csv)
+# and -0.1081 (the tuning CSVs) lie between them. [b] "the kept copies improve late (episodes 800-920)": the seventh
+# preset's seeds 0-4 reached their final kept copies at episodes 720, 600, 600, 800, 800, and lr7e-4 seed 0 at 640;
+# only some of round 20's runs did so at 800-920. [c] "online -1.7100" for lr7e-4 seed 0 is inspect_run's row,
+# now in return_parts_round21.md (it was not in return_parts_round19.md, which this file first cited). [d] The
+# training episodes are checked by their returns and lengths (the Monitor files' r and l columns); their times
+# differ. [e] Since ms10 is the eighth preset, hyperparams/improved/gb_bnaf.yml holds model_selection_every: 10: the
+# commands above for lr5e-4csm3e-3, lr7e-4 and ms10gs1 (run on the seventh's file) now need model_selection_every:0
+# beside them (ms10gs1: model_selection_every:10 stays), and the `preset` entry below is the seventh, no longer the file.
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round21.yml \
 #       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round21/PENDULUM_ROUND21.md
