@@ -64,19 +64,18 @@ def check_arguments(
         )
     if isinstance(n_steps, bool) or not (isinstance(n_steps, (int, np.integer)) and n_steps >= 1):
         raise ValueError(f"n_steps must be an integer >= 1 (1: the paper's one-step target), got {n_steps!r}")
-    if isinstance(model_actions, bool) or not (isinstance(model_actions, (int, np.integer)) and model_actions >= 0):
-        raise ValueError(f"model_actions must be an integer >= 0 (0: off), got {model_actions!r}")
-    if isinstance(model_states, bool) or not (isinstance(model_states, (int, np.integer)) and model_states >= 0):
-        raise ValueError(f"model_states must be an integer >= 0 (0: off), got {model_states!r}")
+    for name, count in (
+        ("model_actions", model_actions),
+        ("model_states", model_states),
+        ("model_selection_every", model_selection_every),
+    ):
+        if isinstance(count, bool) or not (isinstance(count, (int, np.integer)) and count >= 0):
+            raise ValueError(f"{name} must be an integer >= 0 (0: off), got {count!r}")
     if target_value_max is not None and (
         isinstance(target_value_max, bool)
         or not (isinstance(target_value_max, numbers.Real) and np.isfinite(target_value_max))
     ):
         raise ValueError(f"target_value_max must be a finite number or None (None: off), got {target_value_max!r}")
-    if isinstance(model_selection_every, bool) or not (
-        isinstance(model_selection_every, (int, np.integer)) and model_selection_every >= 0
-    ):
-        raise ValueError(f"model_selection_every must be an integer >= 0 (0: off), got {model_selection_every!r}")
     if model_states and not model_actions:
         raise ValueError(
             f"model_states > 0 (got {model_states!r}) needs model_actions >= 1: the drawn states get the model's "

@@ -105,6 +105,7 @@
 # seventh preset's file, the same entry):
 #   --algos gb_bnaf --envs sb3_bnaf/Pendulum-v0 --seeds N --conf-file hyperparams/improved/gb_bnaf.yml
 #                                                                                     (heldout_pendulum_p21_ms10)
+# Run times (seeds 5-9, two at a time): 1096, 965, 877, 857, 952 s.
 # Result: -0.1295, -0.1279, -0.1248, -0.1109, -0.1237 (median -0.1248, gap 0.093: the target 0.10 met; IQM -0.1255;
 # TV median 26.7, 2.24 x the optimal). Each seed's training episodes are the seventh's on the same seed (the Monitor
 # files' returns and lengths identical), so the gain is the selection alone: per seed +0.0264, +0.0235, +0.0184, +0.0298, +0.0348. It is

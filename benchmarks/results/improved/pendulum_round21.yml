@@ -83,6 +83,9 @@
 # differ. [e] Since ms10 is the eighth preset, hyperparams/improved/gb_bnaf.yml holds model_selection_every: 10: the
 # commands above for lr5e-4csm3e-3, lr7e-4 and ms10gs1 (run on the seventh's file) now need model_selection_every:0
 # beside them (ms10gs1: model_selection_every:10 stays), and the `preset` entry below is the seventh, no longer the file.
+# [f] (the review of the whole change, 11:17): the "21 ms ... about 105 s a run" above came from an uncommitted
+# timing; benchmarks/model_selection_cost.py measures 23.8 ms an episode, 119 s a run at k = 10, 15.5 % of the run's
+# updates (benchmarks/results/model_selection_cost.txt).
 # Report:
 #   python -m sb3_bnaf.improved_report --experiments benchmarks/results/improved/pendulum_round21.yml \
 #       --seeds 0,1,2,3,4 --only gb_bnaf:sb3_bnaf/Pendulum-v0 --out docs/benchmark/screening/pendulum_round21/PENDULUM_ROUND21.md
